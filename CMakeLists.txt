@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+project(cloudfall VERSION 0.1.0 DESCRIPTION "SPH simulation host for star-formation hydrodynamics" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(CLOUDFALL_BUILD_TESTS "Build the Catch2 tests" ON)
+option(CLOUDFALL_NATIVE "Optimise for this machine (-march=native)" OFF)
+
+include(GNUInstallDirs)
+# The build tree mirrors the install tree, so that the executable finds its plugins the same way in both.
+set(CLOUDFALL_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/cloudfall/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+if(TARGET yaml-cpp AND NOT TARGET yaml-cpp::yaml-cpp)
+  add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)  # yaml-cpp 0.7 exports the target without a namespace
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(CLOUDFALL_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+include(sdk/cmake/CloudfallPlugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(sdk)
+
+if(CLOUDFALL_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_subdirectory(tests)
+endif()
+
+# Every plugin is its own folder with its own CMakeLists.txt.
+file(GLOB _plugin_dirs LIST_DIRECTORIES true "${PROJECT_SOURCE_DIR}/plugins/*")
+list(SORT _plugin_dirs)
+set(CLOUDFALL_ONLY_PLUGINS "" CACHE STRING "Build only these plugin folders (e.g. \"hydro_sph;eos_ideal_gas\"); empty: all")
+foreach(_dir ${_plugin_dirs})
+  get_filename_component(_name ${_dir} NAME)
+  if(CLOUDFALL_ONLY_PLUGINS AND NOT _name IN_LIST CLOUDFALL_ONLY_PLUGINS)
+    continue()
+  endif()
+  if(EXISTS "${_dir}/CMakeLists.txt")
+    add_subdirectory(${_dir})
+  endif()
+endforeach()
+
+install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cloudfall PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cloudfall/configs)

@@ -1,0 +1,51 @@
+// A run: the configuration resolved, the modules loaded, the time-step loop (issue 2 "Scheduler").
+#pragma once
+
+#include "cloudfall/export.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cloudfall/roles.hpp"
+#include "cloudfall_core/config.hpp"
+#include "cloudfall_core/plugin_manager.hpp"
+
+namespace cloudfall::core {
+
+struct CLOUDFALL_API RunOptions {
+  std::string config_file;
+  std::vector<Override> overrides;          // --set
+  std::string output_dir;                   // --output (empty: output.dir)
+  std::vector<std::string> plugin_dirs;     // --plugin-path
+  bool quiet = false;                       // --quiet: no progress lines
+};
+
+// The modules of one run, in role order. Declared after the PluginManager that made them.
+struct CLOUDFALL_API ModuleSet {
+  std::vector<ModuleHandle<InitialConditions>> initial_conditions;
+  ModuleHandle<Eos> eos;
+  ModuleHandle<Hydro> hydro;
+  ModuleHandle<Gravity> gravity;
+  std::vector<ModuleHandle<Cooling>> cooling;
+  ModuleHandle<Integrator> integrator;
+  std::vector<ModuleHandle<Diagnostics>> diagnostics;
+  std::vector<std::pair<std::string, Module*>> all() const;  // (name, module) for the generic hooks
+};
+
+// Loads the document, finds the plugins and validates everything; throws ConfigError listing every
+// problem. Nothing is written.
+struct CLOUDFALL_API PreparedRun {
+  std::unique_ptr<PluginManager> plugins;
+  RunConfig config;
+  UnitSystem units;
+};
+CLOUDFALL_API PreparedRun prepare_run(const RunOptions& options);
+
+// Creates the modules of a prepared run (the `check` command stops here).
+CLOUDFALL_API ModuleSet create_modules(PreparedRun& run, Log& log);
+
+// The whole run; returns the process exit code. Errors are reported to stderr.
+CLOUDFALL_API int run_simulation(const RunOptions& options);
+
+}  // namespace cloudfall::core

@@ -1,0 +1,535 @@
+// Parsing and validating the run file (architecture.md "Parameters"; issue 2 "Configuration").
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cloudfall_core/config.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cloudfall::core {
+
+namespace {
+
+constexpr Role kRoles[] = {Role::InitialConditions, Role::Eos,        Role::Hydro,      Role::Gravity,
+                           Role::Cooling,           Role::Integrator, Role::Diagnostics};
+const char* const kCoreSections[] = {"run", "units", "output", "plugin_path"};
+
+bool is_list_role(Role r) { return r == Role::InitialConditions || r == Role::Cooling || r == Role::Diagnostics; }
+
+std::vector<std::string> top_level_keys() {
+  std::vector<std::string> k(std::begin(kCoreSections), std::end(kCoreSections));
+  for (Role r : kRoles) k.push_back(role_section(r));
+  return k;
+}
+
+}  // namespace
+
+struct ConfigDocument::Impl {
+  std::string file;
+  std::string dir;
+  YAML::Node root;
+  std::set<std::string> overridden;  // "section.key" (or "section.N.key") set by --set
+
+  SourceLocation loc(const YAML::Node& n, const std::string& path) const {
+    SourceLocation l;
+    l.file = file;
+    if (overridden.count(path)) {
+      l.origin = "--set " + path;
+      return l;
+    }
+    YAML::Mark m = n.Mark();
+    if (m.line >= 0 && !m.is_null()) {
+      l.line = m.line + 1;  // yaml-cpp marks are zero-based
+      l.column = m.column + 1;
+    }
+    return l;
+  }
+};
+
+Override parse_override(const std::string& text) {
+  auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || text.find('.') > eq)
+    throw ConfigError("--set " + text + ": expected section.key=value (e.g. --set initial_conditions.particles=32000)");
+  return Override{text.substr(0, eq), text.substr(eq + 1)};
+}
+
+const ModuleSelection* RunConfig::find(Role r) const {
+  for (const auto& m : modules)
+    if (m.role == r) return &m;
+  return nullptr;
+}
+
+ConfigDocument::ConfigDocument(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ConfigDocument::~ConfigDocument() = default;
+ConfigDocument::ConfigDocument(ConfigDocument&&) noexcept = default;
+ConfigDocument& ConfigDocument::operator=(ConfigDocument&&) noexcept = default;
+
+static void apply_overrides(ConfigDocument* /*unused*/, YAML::Node& root, std::set<std::string>& overridden,
+                            const std::vector<Override>& overrides) {
+  for (const auto& o : overrides) {
+    std::vector<std::string> parts;
+    std::stringstream ss(o.key);
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    if (parts.size() < 2 || parts.size() > 3 || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); }))
+      throw ConfigError("--set " + o.key + "=" + o.value + ": expected section.key=value");
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("--set " + o.key + "=" + o.value + ": the value is not valid YAML: " + e.msg);
+    }
+    if (!root.IsMap() && !root.IsNull())
+      throw ConfigError("--set " + o.key + ": the run file's top level is not a mapping");
+    YAML::Node section = root[parts[0]];
+    if (parts.size() == 3) {  // initial_conditions.1.key
+      std::size_t index = 0;
+      try {
+        index = std::stoul(parts[1]);
+      } catch (...) {
+        throw ConfigError("--set " + o.key + ": '" + parts[1] + "' is not a list index");
+      }
+      if (!section.IsSequence() || index >= section.size())
+        throw ConfigError("--set " + o.key + ": section '" + parts[0] + "' has no list entry " + parts[1]);
+      YAML::Node item = section[index];
+      item[parts[2]] = value;
+    } else if (section.IsSequence()) {
+      throw ConfigError("--set " + o.key + ": '" + parts[0] + "' is a list; name the entry: " + parts[0] +
+                        ".0." + parts[1] + "=...");
+    } else {
+      section[parts[1]] = value;
+      root[parts[0]] = section;
+    }
+    overridden.insert(o.key);
+  }
+}
+
+ConfigDocument ConfigDocument::from_string(const std::string& text, const std::string& name,
+                                           const std::vector<Override>& overrides) {
+  auto impl = std::make_unique<Impl>();
+  impl->file = name;
+  impl->dir = fs::path(name).parent_path().string();
+  try {
+    impl->root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name + ": malformed YAML: " + e.msg);
+  }
+  if (impl->root.IsNull()) impl->root = YAML::Node(YAML::NodeType::Map);
+  if (!impl->root.IsMap())
+    throw ConfigError(name + ":1:1: the run file must be a mapping of sections (run, units, output, "
+                      "initial_conditions, ...)");
+  apply_overrides(nullptr, impl->root, impl->overridden, overrides);
+  return ConfigDocument(std::move(impl));
+}
+
+ConfigDocument ConfigDocument::load(const std::string& path, const std::vector<Override>& overrides) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ConfigError(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a folder, expected a YAML run file");
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot be read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_string(ss.str(), path, overrides);
+}
+
+std::vector<std::string> ConfigDocument::plugin_path() const {
+  std::vector<std::string> out;
+  YAML::Node p = impl_->root["plugin_path"];
+  if (!p) return out;
+  auto add = [&](const YAML::Node& n) {
+    if (!n.IsScalar())
+      throw ConfigError(impl_->loc(n, "plugin_path").str() + ": plugin_path: expected a folder or a list of folders");
+    fs::path f(n.as<std::string>());
+    if (f.is_relative()) f = fs::path(impl_->dir.empty() ? "." : impl_->dir) / f;
+    out.push_back(fs::absolute(f).lexically_normal().string());
+  };
+  if (p.IsSequence())
+    for (const auto& n : p) add(n);
+  else
+    add(p);
+  return out;
+}
+
+std::vector<ModuleSelection> ConfigDocument::selections() const {
+  std::vector<ModuleSelection> out;
+  for (Role r : kRoles) {
+    const std::string name = role_section(r);
+    YAML::Node sec = impl_->root[name];
+    if (!sec || sec.IsNull()) continue;
+    std::vector<YAML::Node> items;
+    if (sec.IsSequence() && is_list_role(r))
+      for (const auto& n : sec) items.push_back(n);
+    else
+      items.push_back(sec);
+    for (const auto& item : items) {
+      if (!item.IsMap()) continue;  // reported by resolve()
+      YAML::Node plugin = item["plugin"];
+      if (!plugin || !plugin.IsScalar()) continue;
+      std::string pname = plugin.as<std::string>();
+      if (pname == "none" || pname == "off") continue;
+      ModuleSelection sel;
+      sel.role = r;
+      sel.plugin = pname;
+      sel.location = impl_->loc(plugin, name + ".plugin");
+      out.push_back(std::move(sel));
+    }
+  }
+  return out;
+}
+
+namespace {
+
+struct Resolver {
+  const ConfigDocument::Impl& doc;
+  std::vector<std::string> errors;
+  std::map<std::string, std::pair<ParamValue, SourceLocation>> resolved;  // "run.seed" -> value (for fallbacks)
+
+  void fail(const SourceLocation& l, const std::string& path, const std::string& msg) {
+    std::string where = l.str();
+    errors.push_back((where.empty() ? "" : where + ": ") + path + ": " + msg);
+  }
+
+  bool number(const YAML::Node& n, const ParamDef& d, double* out, std::string* err) {
+    if (!n.IsScalar()) {
+      *err = "expected " + d.allowed();
+      return false;
+    }
+    return parse_quantity(n.Scalar(), d.unit, out, err);
+  }
+
+  bool convert(const YAML::Node& n, const ParamDef& d, ParamValue* out, std::string* err) {
+    switch (d.type) {
+      case ParamType::Bool: {
+        bool b;
+        if (n.IsScalar() && YAML::convert<bool>::decode(n, b)) { *out = b; return true; }
+        *err = "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a ") + kind(n)) + "'";
+        return false;
+      }
+      case ParamType::Integer: {
+        double x;
+        if (!number(n, d, &x, err)) return false;
+        if (std::floor(x) != x || std::abs(x) > 9.0e18) {
+          *err = "expected an integer, got '" + n.Scalar() + "'";
+          return false;
+        }
+        *out = static_cast<long long>(x);
+        return true;
+      }
+      case ParamType::Real: {
+        double x;
+        if (!number(n, d, &x, err)) return false;
+        *out = x;
+        return true;
+      }
+      case ParamType::String:
+        if (!n.IsScalar()) { *err = "expected " + d.allowed() + ", got a " + kind(n); return false; }
+        *out = n.Scalar();
+        return true;
+      case ParamType::Vector3: {
+        if (!n.IsSequence() || n.size() != 3) { *err = "expected a list of 3 numbers, e.g. [0, 0, 1]"; return false; }
+        Vec3 v;
+        for (int k = 0; k < 3; ++k)
+          if (!number(n[k], d, &v[k], err)) return false;
+        *out = v;
+        return true;
+      }
+      case ParamType::RealList: {
+        std::vector<double> l;
+        if (n.IsSequence()) {
+          for (const auto& e : n) {
+            double x;
+            if (!number(e, d, &x, err)) return false;
+            l.push_back(x);
+          }
+        } else {
+          double x;
+          if (!number(n, d, &x, err)) return false;
+          l.push_back(x);
+        }
+        *out = l;
+        return true;
+      }
+      case ParamType::StringList: {
+        std::vector<std::string> l;
+        if (n.IsSequence()) {
+          for (const auto& e : n) {
+            if (!e.IsScalar()) { *err = "expected a list of strings"; return false; }
+            l.push_back(e.Scalar());
+          }
+        } else if (n.IsScalar()) {
+          l.push_back(n.Scalar());
+        } else {
+          *err = "expected a list of strings";
+          return false;
+        }
+        *out = l;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  static const char* kind(const YAML::Node& n) {
+    if (n.IsMap()) return "mapping";
+    if (n.IsSequence()) return "list";
+    if (n.IsNull()) return "empty value";
+    return "scalar";
+  }
+
+  bool check_range(const ParamDef& d, const ParamValue& v, std::string* err) {
+    auto check = [&](double x) {
+      if (std::isnan(x)) { *err = "NaN is not allowed; expected " + d.allowed(); return false; }
+      if (d.min && (d.min_exclusive ? x <= *d.min : x < *d.min)) {
+        *err = format_value(ParamValue(x)) + " is " + (d.min_exclusive ? "not above" : "below") + " the minimum " +
+               format_value(ParamValue(*d.min)) + "; expected " + d.allowed();
+        return false;
+      }
+      if (d.max && x > *d.max) {
+        *err = format_value(ParamValue(x)) + " is above the maximum " + format_value(ParamValue(*d.max)) +
+               "; expected " + d.allowed();
+        return false;
+      }
+      return true;
+    };
+    if (auto p = std::get_if<double>(&v)) return check(*p);
+    if (auto p = std::get_if<long long>(&v)) return check(static_cast<double>(*p));
+    if (auto p = std::get_if<std::vector<double>>(&v)) {
+      for (double x : *p)
+        if (!check(x)) return false;
+      return true;
+    }
+    if (auto p = std::get_if<std::string>(&v)) {
+      if (!d.choices.empty() && std::find(d.choices.begin(), d.choices.end(), *p) == d.choices.end()) {
+        std::string near = nearest_word(*p, d.choices);
+        *err = "'" + *p + "' is not allowed" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+               " (expected " + d.allowed() + ")";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Validates one section against its spec. `path` is the YAML path ("cooling", "initial_conditions.1").
+  Params section(const YAML::Node& node, const ParamSpec& spec, const std::string& path, const std::string& label,
+                 bool has_plugin_key) {
+    Params out(label);
+    std::vector<std::string> valid;
+    for (const auto& d : spec.params()) valid.push_back(d.name);
+    if (node && !node.IsNull() && !node.IsMap()) {
+      fail(doc.loc(node, path), label, "expected a mapping of keys (e.g. " + label + ": {key: value}), got a " +
+                                           kind(node));
+      return out;
+    }
+    if (node && node.IsMap()) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const std::string key = it->first.as<std::string>();
+        const std::string kpath = path + "." + key;
+        if (has_plugin_key && key == "plugin") continue;
+        const ParamDef* d = spec.find(key);
+        if (!d) {
+          std::string near = nearest_word(key, valid);
+          std::string list;
+          for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+          fail(doc.loc(it->first, kpath), label + "." + key,
+               "unknown key" + (near.empty() ? std::string() : "; did you mean '" + near + "'?") +
+                   (valid.empty() ? std::string(" (this section takes no keys)") : " (valid: " + list + ")"));
+          continue;
+        }
+        ParamValue v;
+        std::string err;
+        SourceLocation where = doc.loc(it->second, kpath);
+        if (!convert(it->second, *d, &v, &err) || !check_range(*d, v, &err)) {
+          fail(where, label + "." + key, err + (d->doc.empty() ? "" : " [" + d->doc + "]"));
+          continue;
+        }
+        out.set(key, v, where, true);
+      }
+    }
+    for (const auto& d : spec.params()) {
+      if (out.given(d.name)) continue;
+      if (!d.fallback.empty()) {
+        auto f = resolved.find(d.fallback);
+        if (f != resolved.end()) {
+          out.set(d.name, f->second.first, f->second.second, false);
+          continue;
+        }
+      }
+      if (d.default_value) {
+        SourceLocation l;
+        l.origin = "default";
+        out.set(d.name, *d.default_value, l, false);
+      } else if (d.required) {
+        SourceLocation l = node ? doc.loc(node, path) : SourceLocation{doc.file, 0, 0, ""};
+        fail(l, label + "." + d.name, "missing required key (" + d.doc + "; expected " + d.allowed() + ")");
+      }
+    }
+    for (const auto& k : out.keys()) resolved[label + "." + k] = {out.value(k), out.location(k)};
+    return out;
+  }
+};
+
+void emit_value(YAML::Emitter& e, const ParamValue& v) {
+  struct V {
+    YAML::Emitter& e;
+    void operator()(bool b) const { e << b; }
+    void operator()(long long i) const { e << i; }
+    void operator()(double d) const { e << format_value(ParamValue(d)); }
+    void operator()(const std::string& s) const { e << YAML::DoubleQuoted << s; }
+    void operator()(const Vec3& a) const {
+      e << YAML::Flow << YAML::BeginSeq << format_value(ParamValue(a.x())) << format_value(ParamValue(a.y()))
+        << format_value(ParamValue(a.z())) << YAML::EndSeq;
+    }
+    void operator()(const std::vector<double>& l) const {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (double x : l) e << format_value(ParamValue(x));
+      e << YAML::EndSeq;
+    }
+    void operator()(const std::vector<std::string>& l) const {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (const auto& x : l) e << x;
+      e << YAML::EndSeq;
+    }
+  };
+  std::visit(V{e}, v);
+}
+
+void emit_params(YAML::Emitter& e, const Params& p, const std::string* plugin) {
+  e << YAML::BeginMap;
+  if (plugin) e << YAML::Key << "plugin" << YAML::Value << *plugin;
+  for (const auto& k : p.keys()) {
+    e << YAML::Key << k << YAML::Value;
+    emit_value(e, p.value(k));
+  }
+  e << YAML::EndMap;
+}
+
+}  // namespace
+
+RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
+  const Impl& d = *impl_;
+  Resolver r{d, {}, {}};
+  RunConfig cfg;
+  cfg.file = d.file;
+  cfg.dir = d.dir;
+
+  const auto valid = top_level_keys();
+  for (auto it = d.root.begin(); it != d.root.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (std::find(valid.begin(), valid.end(), key) != valid.end()) continue;
+    std::string near = nearest_word(key, valid);
+    std::string list;
+    for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+    r.fail(d.loc(it->first, key), key,
+           "unknown section" + (near.empty() ? std::string() : "; did you mean '" + near + "'?") + " (valid: " +
+               list + ")");
+  }
+
+  cfg.run = r.section(d.root["run"], run_spec(), "run", "run", false);
+  cfg.units = r.section(d.root["units"], units_spec(), "units", "units", false);
+  cfg.output = r.section(d.root["output"], output_spec(), "output", "output", false);
+  try {
+    cfg.plugin_path = plugin_path();
+  } catch (const ConfigError& e) {
+    r.errors.push_back(e.what());
+  }
+
+  for (Role role : kRoles) {
+    const std::string name = role_section(role);
+    YAML::Node sec = d.root[name];
+    if (!sec || sec.IsNull()) continue;
+    std::vector<std::pair<YAML::Node, std::string>> items;
+    if (sec.IsSequence()) {
+      if (!is_list_role(role)) {
+        r.fail(d.loc(sec, name), name, "expected one module ({plugin: NAME, ...}); only initial_conditions, "
+                                       "cooling and diagnostics take a list");
+        continue;
+      }
+      for (std::size_t k = 0; k < sec.size(); ++k) items.push_back({sec[k], name + "." + std::to_string(k)});
+    } else {
+      items.push_back({sec, name});
+    }
+    for (const auto& [item, path] : items) {
+      if (!item.IsMap()) {
+        r.fail(d.loc(item, path), path, std::string("expected a mapping with a 'plugin' key, got a ") +
+                                            Resolver::kind(item));
+        continue;
+      }
+      YAML::Node plugin = item["plugin"];
+      if (!plugin) {
+        r.fail(d.loc(item, path), path, "missing key 'plugin' (the module's name, or none)");
+        continue;
+      }
+      if (!plugin.IsScalar()) {
+        r.fail(d.loc(plugin, path + ".plugin"), path + ".plugin", "expected a plugin name");
+        continue;
+      }
+      const std::string pname = plugin.Scalar();
+      if (pname == "none" || pname == "off") {
+        if (item.size() > 1)
+          r.fail(d.loc(item, path), path, "plugin: " + pname + " takes no other keys");
+        continue;
+      }
+      ModuleSelection sel;
+      sel.role = role;
+      sel.plugin = pname;
+      sel.location = d.loc(plugin, path + ".plugin");
+      ParamSpec spec;
+      try {
+        spec = lookup(role, pname, sel.location);
+      } catch (const ConfigError& e) {
+        r.errors.push_back(e.what());
+        continue;
+      }
+      sel.params = r.section(item, spec, path, path, true);
+      cfg.modules.push_back(std::move(sel));
+    }
+  }
+
+  if (!r.errors.empty()) {
+    std::string all;
+    for (const auto& e : r.errors) all += (all.empty() ? "" : "\n") + e;
+    throw ConfigError(all);
+  }
+
+  YAML::Emitter e;
+  e.SetIndent(2);
+  e << YAML::Comment("resolved configuration: every default filled in (cloudfall " CLOUDFALL_VERSION ")");
+  e << YAML::BeginMap;
+  e << YAML::Key << "run" << YAML::Value;
+  emit_params(e, cfg.run, nullptr);
+  e << YAML::Key << "units" << YAML::Value;
+  emit_params(e, cfg.units, nullptr);
+  e << YAML::Key << "output" << YAML::Value;
+  emit_params(e, cfg.output, nullptr);
+  if (!cfg.plugin_path.empty()) {
+    e << YAML::Key << "plugin_path" << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : cfg.plugin_path) e << p;
+    e << YAML::EndSeq;
+  }
+  for (Role role : kRoles) {
+    std::vector<const ModuleSelection*> mods;
+    for (const auto& m : cfg.modules)
+      if (m.role == role) mods.push_back(&m);
+    if (mods.empty()) continue;
+    e << YAML::Key << role_section(role) << YAML::Value;
+    const bool list = mods.size() > 1 || d.root[role_section(role)].IsSequence();
+    if (list) e << YAML::BeginSeq;
+    for (const auto* m : mods) emit_params(e, m->params, &m->plugin);
+    if (list) e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  cfg.resolved_yaml = std::string(e.c_str()) + "\n";
+  return cfg;
+}
+
+}  // namespace cloudfall::core

@@ -1,0 +1,46 @@
+// The core's own run-file sections: run, units, output. Mechanisms only, no physics.
+#include <limits>
+
+#include "cloudfall_core/config.hpp"
+
+namespace cloudfall::core {
+
+ParamSpec run_spec() {
+  ParamSpec s("run", "the time-step loop");
+  s.optional<double>("end_time", 1.0, "simulated time at which the run stops").unit("code").min(0.0);
+  s.optional<long long>("max_steps", 1000000, "largest number of steps; 0 writes the initial snapshot and stops")
+      .min(0);
+  s.optional<long long>("seed", 1, "random seed for the initial conditions (each may override it)").min(0);
+  s.optional<double>("dt_max", std::numeric_limits<double>::infinity(), "largest time step allowed")
+      .unit("code")
+      .min_exclusive(0.0);
+  s.optional<double>("dt_min", 0.0, "the run stops with an error if the step falls below this").unit("code").min(0.0);
+  s.optional<long long>("threads", 0, "OpenMP threads; 0 uses OMP_NUM_THREADS or all cores").min(0);
+  s.optional<std::string>("progress", "auto", "progress lines: auto (frequent on a terminal), always, never")
+      .choices({"auto", "always", "never"});
+  s.optional<double>("progress_interval", 0.0,
+                     "seconds of wall time between progress lines; 0 = 2 s on a terminal, 30 s otherwise")
+      .unit("s")
+      .min(0.0);
+  return s;
+}
+
+ParamSpec units_spec() {
+  ParamSpec s("units", "physical values of the code units (G = M = R = 1, ML91 sec. 9)");
+  s.optional<double>("mass", 1.0e4, "mass unit M: the cloud's total mass").unit("Msun").min_exclusive(0.0);
+  s.optional<double>("length", 12.6, "length unit R: the cloud's initial radius").unit("pc").min_exclusive(0.0);
+  return s;
+}
+
+ParamSpec output_spec() {
+  ParamSpec s("output", "snapshots and the run log");
+  s.optional<std::string>("dir", "out", "output folder (relative to the working directory)");
+  s.optional<double>("snapshot_interval", 0.1, "simulated time between snapshots; 0 = first and last only")
+      .unit("code")
+      .min(0.0);
+  s.optional<long long>("log_interval_steps", 1, "steps between rows of stats.csv").min(1);
+  s.optional<bool>("overwrite", false, "replace the snapshots of an earlier run in the same folder");
+  return s;
+}
+
+}  // namespace cloudfall::core

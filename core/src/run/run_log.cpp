@@ -1,0 +1,101 @@
+#include "cloudfall_core/run_log.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "cloudfall/errors.hpp"
+
+namespace cloudfall::core {
+
+void RunLog::open_file(const std::string& path) {
+  file_.open(path);
+  if (!file_) throw Error("cannot write the run log " + path);
+}
+
+void RunLog::info(const std::string& message) {
+  std::cout << message << std::endl;
+  if (file_) file_ << message << std::endl;
+}
+
+void RunLog::warn(const std::string& message) {
+  std::cerr << "warning: " << message << std::endl;
+  if (file_) file_ << "warning: " << message << std::endl;
+}
+
+void RunLog::progress(const std::string& line) {
+  std::cout << line << std::endl;
+  if (file_) file_ << line << std::endl;
+}
+
+Totals compute_totals(const State& s, const DiagnosticView& v) {
+  const Particles& p = s.particles;
+  const std::size_t n = p.size();
+  const double* x = v.x ? v.x : p.x.data();
+  const double* y = v.y ? v.y : p.y.data();
+  const double* z = v.z ? v.z : p.z.data();
+  const double* vx = v.vx ? v.vx : p.vx.data();
+  const double* vy = v.vy ? v.vy : p.vy.data();
+  const double* vz = v.vz ? v.vz : p.vz.data();
+  const double* u = v.u ? v.u : p.u.data();
+  double ek = 0, et = 0, ep = 0, px = 0, py = 0, pz = 0, lx = 0, ly = 0, lz = 0, smv = 0;
+  double rmax = 0, tmin = std::numeric_limits<double>::infinity(), tmax = -tmin, hmin = tmin;
+#pragma omp parallel for reduction(+ : ek, et, ep, px, py, pz, lx, ly, lz, smv) \
+    reduction(max : rmax, tmax) reduction(min : tmin, hmin) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = p.m[i];
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+    ek += 0.5 * m * v2;
+    et += m * u[i];
+    ep += 0.5 * m * p.phi[i];
+    px += m * vx[i];
+    py += m * vy[i];
+    pz += m * vz[i];
+    lx += m * (y[i] * vz[i] - z[i] * vy[i]);
+    ly += m * (z[i] * vx[i] - x[i] * vz[i]);
+    lz += m * (x[i] * vy[i] - y[i] * vx[i]);
+    smv += m * std::sqrt(v2);
+    rmax = std::max(rmax, p.rho[i]);
+    tmin = std::min(tmin, p.T[i]);
+    tmax = std::max(tmax, p.T[i]);
+    if (p.h[i] > 0) hmin = std::min(hmin, p.h[i]);
+  }
+  Totals t;
+  t.e_kin = ek;
+  t.e_therm = et;
+  t.e_pot = ep;
+  t.p[0] = px, t.p[1] = py, t.p[2] = pz;
+  t.l[0] = lx, t.l[1] = ly, t.l[2] = lz;
+  t.rho_max = rmax;
+  t.t_min = n ? tmin : 0;
+  t.t_max = n ? tmax : 0;
+  t.h_min = std::isfinite(hmin) ? hmin : 0;
+  t.sum_m_abs_v = smv;
+  return t;
+}
+
+void StatsWriter::open(const std::string& path, const std::vector<std::string>& metrics) {
+  out_.open(path);
+  if (!out_) throw Error("cannot write " + path);
+  metrics_ = metrics;
+  out_ << "step,time,dt,e_kin,e_therm,e_pot,e_rad,e_tot,px,py,pz,lx,ly,lz,rho_max,t_min,t_max,h_min,wall_s";
+  for (const auto& m : metrics_) out_ << "," << m;
+  out_ << "\n";
+  out_.precision(12);
+}
+
+void StatsWriter::write(const State& s, const Totals& t, double wall_s) {
+  out_ << s.step << "," << s.time << "," << s.dt << "," << t.e_kin << "," << t.e_therm << "," << t.e_pot << ","
+       << s.e_rad << "," << (t.e_kin + t.e_therm + t.e_pot) << "," << t.p[0] << "," << t.p[1] << "," << t.p[2]
+       << "," << t.l[0] << "," << t.l[1] << "," << t.l[2] << "," << t.rho_max << "," << t.t_min << "," << t.t_max
+       << "," << t.h_min << "," << wall_s;
+  for (const auto& m : metrics_) out_ << "," << s.metric(m);
+  out_ << "\n";
+}
+
+void StatsWriter::flush() { out_.flush(); }
+
+}  // namespace cloudfall::core

@@ -1,0 +1,52 @@
+// The base of every physics module and the closed set of roles (architecture.md "Roles").
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cloudfall/export.hpp"
+#include "cloudfall/particles.hpp"
+#include "cloudfall/state.hpp"
+
+namespace cloudfall {
+
+enum class Role { InitialConditions, Eos, Hydro, Gravity, Cooling, Integrator, Diagnostics };
+inline constexpr int role_count = 7;
+
+// YAML section name of a role: "initial_conditions", "eos", ...
+CLOUDFALL_API const char* role_section(Role r);
+// Library prefix of a role: libcf_<prefix>_<name>.so ("ic", "eos", "hydro", ...).
+CLOUDFALL_API const char* role_prefix(Role r);
+
+// One axis of a `cloudfall tabulate` grid.
+struct CLOUDFALL_API TableAxis {
+  std::string name;  // command-line option without dashes: "rho", "T", "n"
+  std::string unit;  // cgs unit of the values given, e.g. "g/cm^3"
+  std::string doc;
+};
+
+// A table printed as CSV by `cloudfall tabulate`: one row per grid point, cgs values.
+struct CLOUDFALL_API Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+class CLOUDFALL_API Module {
+ public:
+  virtual ~Module();
+  // Register extra per-particle fields; called before the initial conditions allocate.
+  virtual void declare_fields(Particles&) {}
+  // Called once after the initial conditions exist and before the first evaluation.
+  virtual void setup(State&) {}
+  // Largest time step this module allows now (code units); infinity for no limit.
+  virtual double dt_limit(const State&) const { return std::numeric_limits<double>::infinity(); }
+  // Called once at the end of the run (summaries to the log).
+  virtual void finish(State&) {}
+  // `cloudfall tabulate NAME`: the axes this module tabulates over (none: it does not tabulate),
+  // and the table for the given axis values (in the order of tabulate_axes()).
+  virtual std::vector<TableAxis> tabulate_axes() const { return {}; }
+  virtual Table tabulate(const std::vector<std::vector<double>>& axes) const;
+};
+
+}  // namespace cloudfall

@@ -1,0 +1,190 @@
+// Declared, typed, documented parameters (architecture.md "Parameters").
+// A module's static describe() returns a ParamSpec; the core validates the YAML against it and
+// hands the module a resolved Params with every default filled in.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "cloudfall/errors.hpp"
+#include "cloudfall/export.hpp"
+
+namespace cloudfall {
+
+using Vec3 = Eigen::Vector3d;
+
+enum class ParamType { Bool, Integer, Real, String, Vector3, RealList, StringList };
+
+CLOUDFALL_API const char* to_string(ParamType t);
+
+using ParamValue = std::variant<bool, long long, double, std::string, Vec3, std::vector<double>,
+                                std::vector<std::string>>;
+
+CLOUDFALL_API std::string format_value(const ParamValue& v);
+
+struct CLOUDFALL_API SourceLocation {
+  std::string file;
+  int line = 0;    // 1-based; 0 = unknown (a default, or --set on the command line)
+  int column = 0;  // 1-based
+  std::string origin;  // "" for the YAML file, otherwise e.g. "--set"
+  std::string str() const;  // "file:line:column" or the origin
+};
+
+template <class T>
+constexpr ParamType param_type_of() {
+  using U = std::decay_t<T>;
+  if constexpr (std::is_same_v<U, bool>) return ParamType::Bool;
+  else if constexpr (std::is_integral_v<U>) return ParamType::Integer;
+  else if constexpr (std::is_floating_point_v<U>) return ParamType::Real;
+  else if constexpr (std::is_same_v<U, Vec3>) return ParamType::Vector3;
+  else if constexpr (std::is_same_v<U, std::vector<double>>) return ParamType::RealList;
+  else if constexpr (std::is_same_v<U, std::vector<std::string>>) return ParamType::StringList;
+  else return ParamType::String;
+}
+
+template <class T>
+ParamValue to_param_value(const T& v) {
+  using U = std::decay_t<T>;
+  if constexpr (std::is_same_v<U, bool>) return ParamValue(v);
+  else if constexpr (std::is_integral_v<U>) return ParamValue(static_cast<long long>(v));
+  else if constexpr (std::is_floating_point_v<U>) return ParamValue(static_cast<double>(v));
+  else if constexpr (std::is_same_v<U, Vec3> || std::is_same_v<U, std::vector<double>> ||
+                     std::is_same_v<U, std::vector<std::string>>)
+    return ParamValue(v);
+  else return ParamValue(std::string(v));
+}
+
+struct CLOUDFALL_API ParamDef {
+  std::string name;
+  ParamType type = ParamType::Real;
+  std::string doc;                 // mandatory one-line description
+  std::string unit;                // canonical unit ("K", "km/s", "Msun", "pc", "code", ...) or ""
+  bool required = false;
+  std::optional<ParamValue> default_value;  // absent and not required: may be left unset
+  std::optional<double> min, max;  // inclusive bounds for Integer/Real (and each RealList item)
+  bool min_exclusive = false;
+  std::vector<std::string> choices;  // allowed values for String
+  std::string fallback;  // dotted key ("run.seed") whose value is used when this one is not given
+  std::string allowed() const;  // human-readable: "a real number >= 0 (K)"
+};
+
+class ParamSpec;
+
+// Chains constraints onto the parameter just declared.
+class CLOUDFALL_API ParamBuilder {
+ public:
+  ParamBuilder(ParamSpec& spec, std::size_t index) : spec_(&spec), index_(index) {}
+  ParamBuilder& min(double v);
+  ParamBuilder& min_exclusive(double v);
+  ParamBuilder& max(double v);
+  ParamBuilder& range(double lo, double hi) { return min(lo).max(hi); }
+  ParamBuilder& choices(std::vector<std::string> c);
+  ParamBuilder& unit(std::string u);
+  ParamBuilder& fallback(std::string key);
+
+ private:
+  ParamDef& def();
+  ParamSpec* spec_;
+  std::size_t index_;
+};
+
+class CLOUDFALL_API ParamSpec {
+ public:
+  ParamSpec() = default;
+  ParamSpec(std::string name, std::string description)
+      : name(std::move(name)), description(std::move(description)) {}
+
+  // A parameter with a default.
+  template <class T>
+  ParamBuilder optional(const std::string& key, const T& default_value, const std::string& doc) {
+    ParamDef d;
+    d.name = key;
+    d.type = param_type_of<T>();
+    d.doc = doc;
+    d.default_value = to_param_value(default_value);
+    return add(std::move(d));
+  }
+  // A parameter the user must give.
+  template <class T>
+  ParamBuilder required(const std::string& key, const std::string& doc) {
+    ParamDef d;
+    d.name = key;
+    d.type = param_type_of<T>();
+    d.doc = doc;
+    d.required = true;
+    return add(std::move(d));
+  }
+  // A parameter with no default that may be left out (check Params::has before get).
+  template <class T>
+  ParamBuilder optional_unset(const std::string& key, const std::string& doc) {
+    ParamDef d;
+    d.name = key;
+    d.type = param_type_of<T>();
+    d.doc = doc;
+    return add(std::move(d));
+  }
+
+  ParamBuilder add(ParamDef def);
+  const ParamDef* find(const std::string& key) const;
+  const std::vector<ParamDef>& params() const { return params_; }
+  ParamDef& at(std::size_t i) { return params_[i]; }
+
+  std::string name;         // the plugin (or core section) name
+  std::string description;  // one line
+
+ private:
+  std::vector<ParamDef> params_;
+};
+
+// Resolved parameters of one section, every default filled in, each value with its location.
+class CLOUDFALL_API Params {
+ public:
+  Params() = default;
+  explicit Params(std::string section) : section_(std::move(section)) {}
+
+  template <class T>
+  T get(const std::string& key) const {
+    const ParamValue& v = value(key);
+    using U = std::decay_t<T>;
+    if constexpr (std::is_same_v<U, bool>) {
+      if (auto p = std::get_if<bool>(&v)) return *p;
+    } else if constexpr (std::is_integral_v<U>) {
+      if (auto p = std::get_if<long long>(&v)) return static_cast<U>(*p);
+    } else if constexpr (std::is_floating_point_v<U>) {
+      if (auto p = std::get_if<double>(&v)) return static_cast<U>(*p);
+      if (auto p = std::get_if<long long>(&v)) return static_cast<U>(*p);
+    } else {
+      if (auto p = std::get_if<U>(&v)) return *p;
+    }
+    error(key, "internal: parameter read with the wrong type");
+  }
+
+  bool has(const std::string& key) const;    // a value is present (given, fallback or default)
+  bool given(const std::string& key) const;  // the user wrote it (YAML or --set)
+  SourceLocation location(const std::string& key) const;
+  const std::string& section() const { return section_; }
+
+  // Raise a ConfigError pointing at this key's line: "file:line:col: section.key: message".
+  [[noreturn]] void error(const std::string& key, const std::string& message) const;
+
+  // Used by the core when resolving a configuration.
+  void set(const std::string& key, ParamValue value, SourceLocation loc, bool given);
+  const ParamValue& value(const std::string& key) const;
+  std::vector<std::string> keys() const;
+
+ private:
+  struct Entry {
+    ParamValue value;
+    SourceLocation location;
+    bool given = false;
+  };
+  std::string section_;
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace cloudfall

@@ -1,0 +1,58 @@
+// Role: initial conditions. Only initial conditions change the particle count (through the builder).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "cloudfall/module.hpp"
+#include "cloudfall/params.hpp"
+#include "cloudfall/units.hpp"
+
+namespace cloudfall {
+
+class CLOUDFALL_API ParticleBuilder {
+ public:
+  explicit ParticleBuilder(Particles& p);
+  void reserve(std::size_t n);
+  // Add one particle (code units); T in K. Give u (code units) instead of T where the setup is in
+  // specific energy (tests in code units); the EOS then reports T. Returns its index.
+  std::size_t add(const Vec3& pos, const Vec3& vel, double mass, double T_kelvin,
+                  double u = std::numeric_limits<double>::quiet_NaN());
+  std::size_t count() const;
+  Particles& particles() { return *p_; }
+  void set_domain(const Domain& d);
+
+ private:
+  Particles* p_;
+};
+
+class CLOUDFALL_API InitialConditions : public Module {
+ public:
+  static constexpr Role role = Role::InitialConditions;
+  ~InitialConditions() override;
+  // Append this module's particles; `state` gives the units and the run's seed.
+  virtual void generate(ParticleBuilder& builder, const State& state) = 0;
+};
+
+// The keys every initial condition takes (issue 2): particles, temperature, omega or v_equator, seed.
+inline void declare_common_ic_params(ParamSpec& s, long long default_particles) {
+  s.optional<long long>("particles", default_particles, "number of particles requested").min(1);
+  s.optional<double>("temperature", 10.0, "initial gas temperature").unit("K").min(0.0);
+  s.optional_unset<double>("omega", "solid-body angular velocity about z (code units); or give v_equator")
+      .unit("code");
+  s.optional_unset<double>("v_equator", "equatorial rotation velocity at the outer radius; or give omega")
+      .unit("km/s");
+  s.optional<long long>("seed", 1, "random seed (defaults to run.seed)").fallback("run.seed").min(0);
+}
+
+// Solid-body angular velocity (code units) from omega or v_equator at radius `radius` (code units).
+inline double rotation_omega(const Params& p, const State& s, double radius) {
+  if (p.given("omega") && p.given("v_equator"))
+    p.error("v_equator", "give either omega or v_equator, not both");
+  if (p.has("omega")) return p.get<double>("omega");
+  if (p.has("v_equator"))
+    return p.get<double>("v_equator") * constants::km / s.units.velocity_cm_s / radius;
+  return 0.0;
+}
+
+}  // namespace cloudfall

@@ -1,0 +1,46 @@
+// Role: the time integrator. It calls the core's stages in its own order.
+#pragma once
+
+#include "cloudfall/module.hpp"
+
+namespace cloudfall {
+
+// The stages the core offers an integrator, each a handful of virtual calls per step.
+class CLOUDFALL_API Driver {
+ public:
+  virtual ~Driver();
+  // Derivatives at the current positions/velocities/energies: clears a and dudt, then density,
+  // EOS, hydro forces, gravity. Afterwards a, dudt, rho, P, cs, T, phi belong to this state.
+  virtual void evaluate(State& s) = 0;
+  // The energy update over dt: the cooling modules' implicit solve if any, else u += dt * dudt.
+  // Expects s.u_start = u at the start of the step. Does nothing when the EOS does not evolve u.
+  virtual void energy_update(State& s, double dt) = 0;
+  // After positions moved: wrap periodic coordinates.
+  virtual void after_drift(State& s) = 0;
+  // False when u is not evolved (isothermal EOS, or no EOS).
+  virtual bool evolves_energy() const = 0;
+};
+
+// A consistent instant for the energies and momenta of stats.csv (physics.md sec. 3): positions,
+// velocities and energies that belong with the potential in particles.phi. Null pointers mean the
+// particle arrays themselves.
+struct CLOUDFALL_API DiagnosticView {
+  const double *x = nullptr, *y = nullptr, *z = nullptr;
+  const double *vx = nullptr, *vy = nullptr, *vz = nullptr;
+  const double* u = nullptr;
+};
+
+class CLOUDFALL_API Integrator : public Module {
+ public:
+  static constexpr Role role = Role::Integrator;
+  ~Integrator() override;
+  // Advance the state by dt. On entry the derivatives (a, dudt) of the current state are known.
+  // On exit time is not yet advanced (the core adds dt); diagnostic_view() describes a consistent
+  // instant of the step just taken.
+  virtual void step(State& s, Driver& d, double dt) = 0;
+  virtual DiagnosticView diagnostic_view() const { return {}; }
+  // Safety factor applied to the smallest of the modules' time-step limits (1: use them as they are).
+  virtual double dt_factor() const { return 1.0; }
+};
+
+}  // namespace cloudfall

@@ -1,0 +1,19 @@
+# Shared Catch2 main, the core's unit tests, plugin fixtures (ABI mismatch, throwing) and the SDK test.
+add_library(cloudfall_catch_main STATIC catch_main.cpp)
+target_link_libraries(cloudfall_catch_main PUBLIC Catch2::Catch2)
+
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+if(UNIT_TESTS)
+  cloudfall_add_test(test_core SOURCES ${UNIT_TESTS})
+  target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+  target_link_libraries(test_core PRIVATE yaml-cpp::yaml-cpp)
+endif()
+
+foreach(_sub plugins validation sdk)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt")
+    add_subdirectory(${_sub})
+  endif()
+endforeach()
+if(TARGET test_core AND TARGET cloudfall_fixtures)
+  add_dependencies(test_core cloudfall_fixtures)
+endif()

@@ -1,0 +1,8 @@
+# Test fixtures: plugins that are wrong on purpose. They go to their own folder, never installed.
+set(CLOUDFALL_FIXTURE_DIR "${PROJECT_BINARY_DIR}/tests/fixtures" CACHE INTERNAL "")
+cloudfall_add_plugin(cf_gravity_abi_mismatch SOURCES src/abi_mismatch.cpp
+  OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+target_compile_definitions(cf_gravity_abi_mismatch PRIVATE CLOUDFALL_SDK_ABI=999)
+cloudfall_add_plugin(cf_gravity_throwing SOURCES src/throwing.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+cloudfall_add_plugin(cf_hydro_misnamed SOURCES src/misnamed.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+add_custom_target(cloudfall_fixtures DEPENDS cf_gravity_abi_mismatch cf_gravity_throwing cf_hydro_misnamed)
