@@ -1,0 +1,87 @@
+#include "validation_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include "cloudfall_core/snapshot.hpp"
+
+namespace validation {
+
+std::string run_config(const std::string& config, const std::string& name, const std::string& extra) {
+  const std::string out = std::string(CLOUDFALL_BINARY_DIR) + "/tests/runs/" + name;
+  std::filesystem::remove_all(out);
+  const std::string cmd = std::string(CLOUDFALL_BINARY_DIR) + "/bin/cloudfall run " + CLOUDFALL_SOURCE_DIR + "/" +
+                          config + " --output " + out + " --quiet " + extra + " > " + out + ".stdout 2>&1";
+  std::filesystem::create_directories(std::filesystem::path(out).parent_path());
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::ifstream f(out + ".stdout");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    FAIL("cloudfall run failed (" << rc << "): " << cmd << "\n" << ss.str());
+  }
+  return out;
+}
+
+std::map<std::string, std::vector<double>> read_stats(const std::string& dir) {
+  std::ifstream f(dir + "/stats.csv");
+  REQUIRE(f.good());
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k) cols[names[k]].push_back(std::stod(c));
+  }
+  return cols;
+}
+
+cloudfall::Particles read_particles(const std::string& path, double* time) {
+  cloudfall::Particles p;
+  auto meta = cloudfall::core::read_snapshot(path, p);
+  if (time) *time = meta.time;
+  return p;
+}
+
+std::vector<double> lagrangian_radii(const cloudfall::Particles& p, const std::vector<double>& fractions) {
+  const std::size_t n = p.size();
+  double mt = 0, cx = 0, cy = 0, cz = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mt += p.m[i];
+    cx += p.m[i] * p.x[i];
+    cy += p.m[i] * p.y[i];
+    cz += p.m[i] * p.z[i];
+  }
+  cx /= mt, cy /= mt, cz /= mt;
+  std::vector<std::size_t> order(n);
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i)
+    r[i] = std::sqrt(std::pow(p.x[i] - cx, 2) + std::pow(p.y[i] - cy, 2) + std::pow(p.z[i] - cz, 2));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return r[a] < r[b]; });
+  std::vector<double> out;
+  for (double f : fractions) {
+    double acc = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      acc += p.m[order[k]];
+      if (acc >= f * mt) {
+        out.push_back(r[order[k]]);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace validation

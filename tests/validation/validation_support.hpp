@@ -1,0 +1,25 @@
+// Helpers for validations that run the cloudfall executable and read what it wrote.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cloudfall/particles.hpp"
+
+namespace validation {
+
+// Runs `cloudfall run <source>/<config> --output <binary>/tests/runs/<name> <extra>` and returns the
+// output folder; fails the test (REQUIRE) on a non-zero exit.
+std::string run_config(const std::string& config, const std::string& name, const std::string& extra = "");
+
+// stats.csv as columns by name.
+std::map<std::string, std::vector<double>> read_stats(const std::string& dir);
+
+// A snapshot's particles.
+cloudfall::Particles read_particles(const std::string& path, double* time = nullptr);
+
+// The radius enclosing each mass fraction f (about the centre of mass).
+std::vector<double> lagrangian_radii(const cloudfall::Particles& p, const std::vector<double>& fractions);
+
+}  // namespace validation
