@@ -17,3 +17,8 @@ endforeach()
 if(TARGET test_core AND TARGET cloudfall_fixtures)
   add_dependencies(test_core cloudfall_fixtures)
 endif()
+
+# The snapshot layout as h5py (and yt, where installed) sees it.
+add_test(NAME snapshot_h5py
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/unit/python/check_snapshot_h5py.py --test-core $<TARGET_FILE:test_core>)
+set_tests_properties(snapshot_h5py PROPERTIES LABELS "unit;python")

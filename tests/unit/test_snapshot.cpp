@@ -48,6 +48,7 @@ struct TempDir {
   ~TempDir() {
     std::error_code ec;
     fs::remove_all(path, ec);
+    fs::remove(path.parent_path(), ec);  // only when no other test still uses it
   }
   std::string file(const std::string& name) const { return (path / name).string(); }
   std::vector<std::string> entries() const {

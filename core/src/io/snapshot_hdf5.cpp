@@ -1,10 +1,27 @@
-// HDF5 snapshots in the GADGET-2/3 HDF5 layout (/Header, /PartType0, /Units), which yt's
-// GadgetHDF5 frontend and pynbody's GadgetHDFSnap recognise, plus cloudfall's own metadata
-// (per-dataset units, /Config, the domain). Layout in snapshot.hpp and issue 2, "Output".
+// HDF5 snapshots in the GADGET-2/3 HDF5 layout, which yt's GadgetHDF5 frontend and pynbody's
+// GadgetHDFSnap recognise, plus cloudfall's own metadata (issue 2, "Output"):
+//
+//   /Header     GADGET attributes (Time, NumPart_ThisFile int32[6], NumPart_Total uint32[6],
+//               NumPart_Total_HighWord, MassTable = 0 (masses per particle), NumFilesPerSnapshot = 1,
+//               BoxSize, Redshift = Omega0 = OmegaLambda = 0, HubbleParam = 1, Flag_* = 0,
+//               Flag_DoublePrecision = 1) and cloudfall's Step, CodeVersion, Periodic,
+//               DomainLeftEdge, DomainRightEdge (Particles::domain, for the round trip).
+//   /PartType0  one dataset per field, N or N x 3, float64 (ParticleIDs int64); each with the
+//               attributes units, cgs_conversion_factor, description, and a_scaling = h_scaling = 0
+//               (GADGET-4's comoving exponents, which pynbody looks for).
+//   /Units      cgs value of each code unit: mass_g, length_cm, ..., and the GADGET/OWLS names
+//               UnitLength_in_cm, UnitMass_in_g, UnitVelocity_in_cm_per_s, UnitTime_in_s,
+//               UnitEnergy_in_cgs, UnitDensity_in_cgs, UnitPressure_in_cgs (pynbody reads /Units;
+//               yt's GadgetHDF5 frontend reads no units from the file and takes them as unit_base).
+//   /Config     attribute yaml: the resolved configuration.
+//
+// Strings are variable-length UTF-8 (h5py reads them as str). Registered vector fields are taken
+// to be particle-major in Particles::field (x0 y0 z0 x1 ...), i.e. written as N x 3 unchanged.
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>

@@ -13,7 +13,7 @@ namespace cloudfall {
 // A per-particle field a module adds to the fixed set; written to snapshots when `output`.
 struct CLOUDFALL_API FieldInfo {
   std::string name;        // snapshot dataset name, e.g. "H2DissociationFraction"
-  int components = 1;      // 1 (scalar) or 3 (vector)
+  int components = 1;      // 1 (scalar) or 3 (vector, stored interleaved: x0 y0 z0 x1 y1 z1 ...)
   std::string unit;        // physical unit of the stored value, e.g. "K", "1", "code_length"
   std::string doc;         // one line
   bool output = true;
