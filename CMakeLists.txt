@@ -61,3 +61,15 @@ endforeach()
 
 install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cloudfall PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cloudfall/configs)
+
+# `cmake --build build --target bench` runs every cf_bench_* program and writes docs/benchmarks.md.
+add_custom_target(bench
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-benchmarks ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  USES_TERMINAL
+  COMMENT "Running benchmarks (docs/benchmarks.md)")
+foreach(_b cf_bench_direct cf_bench_sph cf_bench_multigrid cf_bench_thermo)
+  if(TARGET ${_b})
+    add_dependencies(bench ${_b})
+  endif()
+endforeach()
