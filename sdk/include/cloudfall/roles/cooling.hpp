@@ -10,9 +10,10 @@ class CLOUDFALL_API Cooling : public Module {
   static constexpr Role role = Role::Cooling;
   ~Cooling() override;
   // The implicit energy update over dt (eq. 5.1). On entry: s.u_start holds u at the start of the
-  // step, particles.dudt the SPH heating Q at the midpoint, rho the midpoint density, T the
-  // temperature at the start of the step. On exit: particles.u = u at the end of the step and
-  // particles.T its temperature. The core accounts the radiated energy from the difference.
+  // step (its temperature is s.eos->T_of_u(u_start, rho)), particles.dudt the SPH heating Q at the
+  // midpoint, rho the midpoint density, and T the temperature the EOS gave the midpoint state.
+  // On exit: particles.u = u at the end of the step and particles.T its temperature. The core
+  // accounts the radiated energy as sum m (u_start + dt Q - u).
   virtual void energy_update(State& s, double dt) = 0;
 };
 

@@ -1,0 +1,231 @@
+#include "h2_co_cooling.hpp"
+
+#include <cloudfall/errors.hpp>
+#include <cloudfall/roles/eos.hpp>
+#include <cloudfall/units.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "molecular_eos_physics.hpp"
+
+namespace cloudfall::plugins {
+namespace {
+
+cooling::CoolingOptions cooling_from(const Params& p) {
+  cooling::CoolingOptions o;
+  o.co_abundance = p.get<double>("co_abundance");
+  o.co_ncr_exponent = p.get<double>("co_ncr_exponent");
+  o.h2_lte_exponent = p.get<double>("h2_lte_exponent");
+  o.delta_e31_in_e1 = static_cast<double>(p.get<int>("delta_e31_in_e1"));
+  o.co = p.get<bool>("co");
+  o.h2_h = p.get<bool>("h2_h");
+  o.h2_h2 = p.get<bool>("h2_h2");
+  o.cosmic_rays = p.get<bool>("cosmic_rays");
+  o.cr_coefficient = p.get<double>("cr_coefficient");
+  o.T_cutoff = p.get<double>("T_cutoff");
+  o.T_cutoff_h2 = p.get<double>("T_cutoff_h2");
+  return o;
+}
+
+cooling::CoolingTableOptions table_from(const Params& p) {
+  cooling::CoolingTableOptions t;
+  t.points_per_decade = p.get<int>("table_points_per_decade");
+  t.T_max = p.get<double>("T_ceiling");
+  return t;
+}
+
+cooling::ImplicitEnergyOptions solver_from(const Params& p) {
+  cooling::ImplicitEnergyOptions o;
+  o.stop_rule = p.get<std::string>("stop_rule") == "step_relative" ? cooling::ImplicitStopRule::step_relative
+                                                                     : cooling::ImplicitStopRule::paper;
+  o.relative_tolerance = p.get<double>("relative_tolerance");
+  o.T_floor = p.get<double>("T_floor");
+  o.T_ceiling = p.get<double>("T_ceiling");
+  if (!(o.T_ceiling > o.T_floor)) p.error("T_ceiling", "must exceed T_floor");
+  return o;
+}
+
+}  // namespace
+
+ParamSpec H2CoCooling::describe() {
+  ParamSpec s("h2_co",
+              "H2 and CO line cooling (ML91 sec. 4; Hollenbach & McKee 1979) with the implicit update of ML91 sec. 5");
+  s.optional<double>("co_abundance", 8.5e-5, "n(CO)/n_tot, held fixed (ML91 eq. 4.1)").min(0.0);
+  s.optional<double>("co_ncr_exponent", 0.5,
+                     "p in n_cr(CO) = 3.3e6 (T/1000 K)^p: 0.5 ML91 eq. 4.3, 0.75 McKee et al. 1982")
+      .range(0.0, 2.0);
+  s.optional<double>("h2_lte_exponent", 3.0,
+                     "q in exp[-(0.13/T3)^q] of the H2 LTE rotational rate: 3 HM79 via codes, 2 ML91's OCR")
+      .range(1.0, 4.0);
+  s.optional<int>("delta_e31_in_e1", 10,
+                  "E(J=3) - E(J=1) in units of E1 = 1.185e-14 erg: 10 physical, 11 ML91 read literally")
+      .range(10, 11);
+  s.optional<bool>("co", true, "CO rotational cooling (ML91 eqs. 4.2-4.3)");
+  s.optional<bool>("h2_h", true, "H2 cooling by collisions with H atoms (ML91 eq. 4.4)");
+  s.optional<bool>("h2_h2", true, "H2 cooling by collisions with H2 (HM79; gamma_J^H2 unverified)");
+  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (molecular.md 2.6)");
+  s.optional<double>("cr_coefficient", 6.4e-28,
+                     "cosmic-ray heating per H2 molecule (Goldsmith & Langer 1978), erg/s")
+      .min(0.0);
+  s.optional<double>("T_cutoff", 5.0, "Lambda = 0 at and below this temperature (ML91 sec. 5)").unit("K").min(0.0);
+  s.optional<double>("T_cutoff_h2", 50.0, "H2 terms = 0 below this temperature (ML91 sec. 5)").unit("K").min(0.0);
+  s.optional<double>("hydrogen_fraction", 0.75, "hydrogen mass fraction X: n_tot = rho X / m_H (match the EOS)")
+      .range(0.0, 1.0);
+  s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y, to read y from the EOS's mu (match the EOS)")
+      .range(0.0, 1.0);
+  s.optional<std::string>("stop_rule", "paper",
+                          "implicit solve stop test: paper (ML91 eq. 5.2) or step_relative (see README)")
+      .choices({"paper", "step_relative"});
+  s.optional<double>("relative_tolerance", 1e-3, "tolerance of the stop test (ML91 eq. 5.2: 1e-3)")
+      .min_exclusive(0.0)
+      .max(0.1);
+  s.optional<double>("T_floor", 1.0, "lowest temperature the implicit solve may return").unit("K").min_exclusive(0.0);
+  s.optional<double>("T_ceiling", 1.0e5, "highest temperature the implicit solve may return (and table edge)")
+      .unit("K")
+      .min_exclusive(0.0);
+  s.optional<int>("table_points_per_decade", 50, "nodes per decade of T of the rate table (ML91 sec. 4)")
+      .range(4, 10000);
+  s.optional<double>("dt_cooling_factor", 0.0,
+                     "if > 0, limit the time step to this times the shortest cooling time (ML91: no limit)")
+      .min(0.0);
+  return s;
+}
+
+H2CoCooling::H2CoCooling(const Params& p, const RunContext& ctx)
+    : H2CoCooling(cooling_from(p), table_from(p), solver_from(p), p.get<double>("hydrogen_fraction"),
+                  p.get<double>("helium_fraction"), p.get<double>("dt_cooling_factor"), ctx.units) {}
+
+H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
+                         const cooling::CoolingTableOptions& table,
+                         const cooling::ImplicitEnergyOptions& solver, double hydrogen_fraction,
+                         double helium_fraction, double dt_cooling_factor, const UnitSystem& units)
+    : table_(cooling, table),
+      solver_(solver),
+      X_(hydrogen_fraction),
+      Y_(helium_fraction),
+      dt_cooling_factor_(dt_cooling_factor),
+      units_(units) {
+  if (!(units_.time_s > 0.0) || !(units_.density_g_cm3 > 0.0) || !(units_.specific_energy_erg_g > 0.0))
+    throw Error("h2_co: the unit system is not initialised");
+  if (!(X_ > 0.0)) throw Error("h2_co: hydrogen_fraction must be > 0");
+}
+
+void H2CoCooling::setup(State& s) {
+  if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
+  s.declare_metric(metric_evals_mean, "mean evaluations of f (eq. 5.1) per implicit solve in the last step");
+  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
+  s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
+  s.declare_metric(metric_unconverged, "implicit solves so far that ended on the floor, ceiling or iteration cap");
+}
+
+double H2CoCooling::dissociation_from_mu(double mu) const {
+  return std::clamp((2.0 / mu - 0.5 * Y_) / X_ - 1.0, 0.0, 1.0);
+}
+
+void H2CoCooling::energy_update(State& s, double dt) {
+  if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
+  const Eos& eos = *s.eos;
+  Particles& p = s.particles;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
+  const double t_unit = units_.time_s;
+  const double dt_s = dt * t_unit;
+  const double nH_per_rho = X_ / constants::m_H;  // n_tot = rho X / m_H
+  long long evaluations = 0, unconverged = 0;
+  int evaluations_max = 0;
+  double t_cool_min = std::numeric_limits<double>::infinity();
+
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluations, unconverged) \
+    reduction(max : evaluations_max) reduction(min : t_cool_min)
+  for (std::ptrdiff_t si = 0; si < n; ++si) {
+    const auto i = static_cast<std::size_t>(si);
+    const double rho_code = p.rho[i];  // rho_half on entry (molecular.md 1.7(2): u(T1) at rho_half)
+    cooling::ImplicitEnergyProblem prob;
+    prob.rho = rho_code * rho_unit;
+    prob.n = prob.rho * nH_per_rho;
+    prob.dt = dt_s;
+    // T0 from u at the start of the step (p.T may already hold the midpoint temperature)
+    prob.T0 = eos.T_of_u(s.u_start[i], rho_code);
+    prob.target = (s.u_start[i] + dt * p.dudt[i]) * e_unit;  // u(T0) + dt Q_half, erg/g
+    auto u_of_T = [&](double T) { return eos.u_of_T(T, rho_code) * e_unit; };
+    auto net_cooling = [&](double n_tot, double T) {
+      const double y = dissociation_from_mu(eos.mean_molecular_weight(T, rho_code));
+      return table_.rates(n_tot, T, y).total;
+    };
+    const cooling::ImplicitEnergyResult r = cooling::solve_temperature(prob, u_of_T, net_cooling, solver_);
+    p.u[i] = r.u1 / e_unit;
+    p.T[i] = r.T1;
+    evaluations += r.evaluations;
+    evaluations_max = std::max(evaluations_max, r.evaluations);
+    if (r.status != cooling::ImplicitEnergyStatus::converged) ++unconverged;
+    const double net = net_cooling(prob.n, r.T1);
+    if (net != 0.0) t_cool_min = std::min(t_cool_min, prob.rho * r.u1 / std::abs(net) / t_unit);
+  }
+  solves_ += n;
+  evaluations_ += evaluations;
+  unconverged_ += unconverged;
+  s.set_metric(metric_evals_mean, n > 0 ? static_cast<double>(evaluations) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_evals_max, evaluations_max);
+  s.set_metric(metric_t_cool_min, t_cool_min);
+  s.set_metric(metric_unconverged, static_cast<double>(unconverged_));
+}
+
+double H2CoCooling::minimum_cooling_time(const State& s) const {
+  if (!s.eos) return std::numeric_limits<double>::infinity();
+  const Eos& eos = *s.eos;
+  const Particles& p = s.particles;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
+  const double nH_per_rho = X_ / constants::m_H;
+  double t_min = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : t_min)
+  for (std::ptrdiff_t si = 0; si < n; ++si) {
+    const auto i = static_cast<std::size_t>(si);
+    const double rho = p.rho[i] * rho_unit, T = p.T[i];
+    const double y = dissociation_from_mu(eos.mean_molecular_weight(T, p.rho[i]));
+    const double net = table_.rates(rho * nH_per_rho, T, y).total;
+    if (net != 0.0) t_min = std::min(t_min, rho * p.u[i] * e_unit / std::abs(net));
+  }
+  return t_min / units_.time_s;
+}
+
+double H2CoCooling::dt_limit(const State& s) const {
+  if (!(dt_cooling_factor_ > 0.0)) return std::numeric_limits<double>::infinity();
+  return dt_cooling_factor_ * minimum_cooling_time(s);
+}
+
+void H2CoCooling::finish(State& s) {
+  if (!s.log || solves_ == 0) return;
+  std::ostringstream msg;
+  msg << "h2_co: " << solves_ << " implicit solves, " << static_cast<double>(evaluations_) / solves_
+      << " evaluations of f per solve on average, " << unconverged_ << " not converged";
+  (unconverged_ > 0 ? s.log->warn(msg.str()) : s.log->info(msg.str()));
+}
+
+std::vector<TableAxis> H2CoCooling::tabulate_axes() const {
+  return {{"n", "cm^-3", "n_tot = n(H) + 2 n(H2)"}, {"T", "K", "temperature"}};
+}
+
+Table H2CoCooling::tabulate(const std::vector<std::vector<double>>& axes) const {
+  // y from LTE dissociation (ML91 eq. 3.4) at rho = n_tot m_H / X, as the molecular EOS has it.
+  molecular::MolecularGasParams gas;
+  gas.X = X_;
+  gas.Y = Y_;
+  Table t;
+  t.columns = {"n_tot[cm^-3]", "T[K]", "y", "Lambda[erg/cm^3/s]", "co", "h2_h2", "h2_h", "heating_cr"};
+  for (double n_tot : axes.at(0)) {
+    for (double T : axes.at(1)) {
+      const double y = molecular::dissociation_fraction(T, n_tot * constants::m_H / X_, gas);
+      const cooling::CoolingRates r = table_.rates(n_tot, T, y);
+      t.rows.push_back({n_tot, T, y, r.total, r.co, r.h2_h2, r.h2_h, r.heating_cr});
+    }
+  }
+  return t;
+}
+
+}  // namespace cloudfall::plugins

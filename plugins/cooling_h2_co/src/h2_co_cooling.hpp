@@ -1,0 +1,50 @@
+// The `h2_co` cooling: optically thin H2 and CO line cooling (ML91 sec. 4, HM79), integrated
+// with the implicit energy update of ML91 sec. 5 (eqs. 5.1-5.2) inside energy_update.
+#pragma once
+
+#include <cloudfall/params.hpp>
+#include <cloudfall/roles/cooling.hpp>
+
+#include "h2_co_cooling_table.hpp"
+#include "implicit_energy.hpp"
+
+namespace cloudfall::plugins {
+
+class H2CoCooling final : public Cooling {
+ public:
+  static ParamSpec describe();
+  H2CoCooling(const Params& p, const RunContext& ctx);
+  H2CoCooling(const cooling::CoolingOptions& cooling, const cooling::CoolingTableOptions& table,
+              const cooling::ImplicitEnergyOptions& solver, double hydrogen_fraction,
+              double helium_fraction, double dt_cooling_factor, const UnitSystem& units);
+
+  void setup(State& s) override;
+  void energy_update(State& s, double dt) override;  // eq. 5.1 per particle, OpenMP inside
+  double dt_limit(const State& s) const override;
+  void finish(State& s) override;
+  std::vector<TableAxis> tabulate_axes() const override;
+  Table tabulate(const std::vector<std::vector<double>>& axes) const override;
+
+  const cooling::CoolingTable& table() const { return table_; }
+
+  // stats.csv columns, set at every energy_update
+  static constexpr const char* metric_evals_mean = "cooling.evals_mean";
+  static constexpr const char* metric_evals_max = "cooling.evals_max";
+  static constexpr const char* metric_t_cool_min = "cooling.t_cool_min";
+  static constexpr const char* metric_unconverged = "cooling.unconverged";
+
+ private:
+  // y from the EOS's mean molecular weight, inverting eq. 3.12: y = (2/mu - Y/2)/X - 1.
+  double dissociation_from_mu(double mu) const;
+  // min over particles of rho u / |Lambda - Gamma| [code time]
+  double minimum_cooling_time(const State& s) const;
+
+  cooling::CoolingTable table_;
+  cooling::ImplicitEnergyOptions solver_;
+  double X_, Y_;
+  double dt_cooling_factor_;
+  UnitSystem units_;
+  long long solves_ = 0, evaluations_ = 0, unconverged_ = 0;
+};
+
+}  // namespace cloudfall::plugins

@@ -1,0 +1,178 @@
+// Implicit update of the thermal energy with cooling, ML91 sec. 5 (eqs. 5.1-5.2), as the
+// algorithm of molecular.md sec. 3. Header-only and free of std::function: the callables are
+// template parameters so they inline into the per-particle loop.
+//
+//   f(T1) = u(T1) - [u(T0) + dt Q] + dt Lambda(n, T1) / rho = 0          (eq. 5.1)
+//
+// Bracketing from T0 (f increases with T where Lambda does), then one bisection followed by
+// fixed cycles [secant, secant, bisection] on the bracket. No derivatives: Lambda is
+// discontinuous (zero for T <= 5 K, H2 terms from 50 K).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace cloudfall::cooling {
+
+// paper: ML91 as printed. Bracket by halving (f > 0) or doubling (f < 0) from T0; stop when
+//   |f/target| < 1e-3 or the iterate moved by < max(0.1 K, T0/1000) (eq. 5.2). Known
+//   limitations, measured in tests/: the tolerances are absolute in u and T, so steps that
+//   change u by << 1e-3 u accumulate a one-sided error (a static parcel over-cools by ~10% in
+//   T after 0.3 tau at dt = 0.01 t_cool); a secant stuck against the 5 K jump can stop up to
+//   ~1 K below 5 K; and where Lambda falls with T (H2 dissociation, ~1000-1400 K) eq. 5.1 can
+//   have several roots, of which the [T0/2, T0] bisection may pick one far from T0.
+// step_relative: graduated bracketing T0 (1 -+ 1/16, 1/8, 1/4, 1/2), then halving/doubling,
+//   so the root found is the one nearest T0 (to the bracket resolution); secant steps with the
+//   Illinois weighting (an end point kept twice has its f halved) so that the bracket shrinks
+//   from both sides, also against the 5 K / 50 K jumps; stop when |f| < tol min(|f(T0)|, u) or
+//   the bracket is narrower than tol min(|T_n - T0|, T_n) (tol = relative_tolerance): the error
+//   of each solve is a fraction tol of both the change the step makes and of T itself.
+enum class ImplicitStopRule { paper, step_relative };
+
+struct ImplicitEnergyProblem {
+  double T0 = 0.0;      // K, temperature at the start of the step
+  double target = 0.0;  // erg/g, u(T0) + dt Q_half
+  double dt = 0.0;      // s
+  double rho = 0.0;     // g/cm^3, rho_half (divides Lambda in eq. 5.1)
+  double n = 0.0;       // cm^-3, n_half passed to the cooling callable
+};
+
+struct ImplicitEnergyOptions {
+  ImplicitStopRule stop_rule = ImplicitStopRule::paper;
+  double T_floor = 1.0;              // K: lowest admissible T1 (T > 0 always)
+  double T_ceiling = 1.0e5;          // K: highest admissible T1
+  double relative_tolerance = 1e-3;  // eq. 5.2 |f/target| (step_relative: |f/f(T0)|, bracket)
+  double dT_absolute = 0.1;          // eq. 5.2, K (paper rule only)
+  double dT_relative_to_T0 = 1e-3;   // eq. 5.2, T0/1000 (paper rule only)
+  int max_bracket_steps = 60;
+  int max_iterations = 100;
+};
+
+enum class ImplicitEnergyStatus {
+  converged,        // stop rule satisfied (or an exact root)
+  floored,          // no root above T_floor (e.g. target <= 0): T1 = T_floor
+  capped,           // no root below T_ceiling: T1 = T_ceiling
+  iteration_limit,  // max_iterations reached; T1 is the last iterate, inside the bracket
+};
+
+struct ImplicitEnergyResult {
+  double T1 = 0.0;      // K
+  double u1 = 0.0;      // erg/g, u(T1)
+  int evaluations = 0;  // evaluations of f
+  ImplicitEnergyStatus status = ImplicitEnergyStatus::converged;
+};
+
+namespace detail {
+// step_relative bracketing: fractional moves from T0 before plain halving / doubling
+inline constexpr double graduated_steps[] = {1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2};
+}  // namespace detail
+
+// u_of_T(T) -> u [erg/g] at the density chosen for u(T1) (molecular.md 1.7(2));
+// net_cooling(n, T) -> Lambda - Gamma [erg cm^-3 s^-1].
+template <class UofT, class NetCooling>
+ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_of_T,
+                                       NetCooling&& net_cooling,
+                                       const ImplicitEnergyOptions& o = {}) {
+  ImplicitEnergyResult r;
+  double u_last = 0.0;
+  auto f = [&](double T) {
+    ++r.evaluations;
+    u_last = u_of_T(T);
+    return u_last - p.target + p.dt * net_cooling(p.n, T) / p.rho;  // eq. 5.1
+  };
+  auto finish = [&](double T, double u, ImplicitEnergyStatus status) {
+    r.T1 = T;
+    r.u1 = u;
+    r.status = status;
+    return r;
+  };
+  const bool paper = o.stop_rule == ImplicitStopRule::paper;
+
+  const double T0 = (p.T0 > 0.0 && std::isfinite(p.T0)) ? std::clamp(p.T0, o.T_floor, o.T_ceiling)
+                                                         : o.T_floor;
+  if (!(p.target > 0.0)) {
+    // Cooling alone can only lower T, and u > 0: if f(T_floor) >= 0 there is no root above the
+    // floor (f increases with T). With heating a root may still exist, so bracket as usual.
+    const double f_floor = f(o.T_floor);
+    if (f_floor >= 0.0) return finish(o.T_floor, u_last, ImplicitEnergyStatus::floored);
+  }
+
+  // 1. bracket: move down while f > 0, up while f < 0
+  double Ta = T0, fa = f(Ta), ua = u_last;
+  const double f_start = fa;
+  if (fa == 0.0) return finish(Ta, ua, ImplicitEnergyStatus::converged);
+  const bool down = fa > 0.0;
+  double Tb = Ta, fb = fa;
+  bool bracketed = false;
+  for (int i = 0; i < o.max_bracket_steps; ++i) {
+    const bool graduated = !paper && i < 4;
+    const double s = graduated ? detail::graduated_steps[i] : 0.0;
+    if (graduated) Tb = down ? T0 * (1.0 - s) : T0 * (1.0 + 2.0 * s);  // up: 9/8 ... 2
+    else Tb = down ? 0.5 * Ta : 2.0 * Ta;
+    Tb = std::clamp(Tb, o.T_floor, o.T_ceiling);
+    if (Tb == Ta)
+      return finish(Ta, ua, down ? ImplicitEnergyStatus::floored : ImplicitEnergyStatus::capped);
+    fb = f(Tb);
+    if (fa * fb <= 0.0) {
+      bracketed = true;
+      break;
+    }
+    Ta = Tb;
+    fa = fb;
+    ua = u_last;
+  }
+  if (!bracketed)
+    return finish(Ta, ua, down ? ImplicitEnergyStatus::floored : ImplicitEnergyStatus::capped);
+  if (fb == 0.0) return finish(Tb, u_last, ImplicitEnergyStatus::converged);
+
+  double lo = Ta, f_lo = fa, hi = Tb, f_hi = fb;
+  if (f_lo > 0.0) {
+    std::swap(lo, hi);
+    std::swap(f_lo, f_hi);
+  }
+
+  // 2. one bisection, then cycles of [secant, secant, bisection]
+  const double dT_paper = std::max(o.dT_absolute, o.dT_relative_to_T0 * T0);
+  const double f_scale = std::abs(p.target) > 0.0 ? std::abs(p.target) : 1.0;
+  constexpr double bracket_floor = 1e-12;  // step_relative: ends iterations at round-off
+  double T_previous = Tb;
+  double Tn = Tb, un = u_last;
+  int last_replaced = 0;                   // step_relative (Illinois): -1 lo, +1 hi
+  double w_lo = 1.0, w_hi = 1.0;           // Illinois weights on f(lo), f(hi)
+  for (int k = 0; k < o.max_iterations; ++k) {
+    Tn = 0.5 * (lo + hi);
+    if (k % 3 != 0) {
+      const double g_lo = w_lo * f_lo, g_hi = w_hi * f_hi;
+      const double secant = hi - g_hi * (hi - lo) / (g_hi - g_lo);
+      if (secant > lo && secant < hi) Tn = secant;
+    }
+    const double fn = f(Tn);
+    un = u_last;
+    if (fn == 0.0) return finish(Tn, un, ImplicitEnergyStatus::converged);
+    const int side = fn < 0.0 ? -1 : +1;  // which end is replaced
+    if (side < 0) {
+      lo = Tn;
+      f_lo = fn;
+    } else {
+      hi = Tn;
+      f_hi = fn;
+    }
+    bool done;
+    if (paper) {
+      // eq. 5.2: |f/(u(T0) + dt Q)| < 1e-3 or the iterate moved by < max(0.1 K, T0/1000)
+      done = std::abs(fn) < o.relative_tolerance * f_scale || std::abs(Tn - T_previous) < dT_paper;
+    } else {
+      if (side < 0) w_lo = 1.0; else w_hi = 1.0;  // the replaced end has a fresh f
+      if (side == last_replaced) (side < 0 ? w_hi : w_lo) *= 0.5;  // other end kept twice
+      last_replaced = side;
+      const double tol = o.relative_tolerance;
+      done = std::abs(fn) < tol * std::min(std::abs(f_start), un) ||
+             hi - lo < std::max(tol * std::min(std::abs(Tn - T0), Tn), bracket_floor * T0);
+    }
+    T_previous = Tn;
+    if (done) return finish(Tn, un, ImplicitEnergyStatus::converged);
+  }
+  return finish(Tn, un, ImplicitEnergyStatus::iteration_limit);
+}
+
+}  // namespace cloudfall::cooling

@@ -1,0 +1,136 @@
+// The `h2_co` cooling plugin class: parameters, energy_update through the run's EOS, metrics,
+// dt_limit.
+#include <catch2/catch.hpp>
+
+#include <cloudfall/state.hpp>
+#include <cloudfall/units.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "h2_co_cooling.hpp"
+#include "molecular_eos.hpp"
+#include "test_params.hpp"
+
+using namespace cloudfall;
+using cloudfall::testing::resolve_params;
+
+namespace {
+
+UnitSystem cloud_units() {
+  return UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
+}
+
+RunContext context() {
+  RunContext c;
+  c.units = cloud_units();
+  return c;
+}
+
+// N particles of the standard cloud at T0, with the run's molecular EOS.
+struct Cloud {
+  explicit Cloud(std::size_t n, double T0, double rho_cgs = 8.077e-23)
+      : eos(resolve_params(plugins::MolecularEos::describe()), context()) {
+    s.units = cloud_units();
+    s.eos = &eos;
+    eos.declare_fields(s.particles);
+    eos.setup(s);
+    Particles& p = s.particles;
+    p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      p.rho[i] = rho_cgs / s.units.density_g_cm3;
+      p.T[i] = T0;
+      p.u[i] = std::numeric_limits<double>::quiet_NaN();
+      p.dudt[i] = 0.0;
+    }
+    eos.initialise(s);
+    s.u_start = p.u;
+  }
+  plugins::MolecularEos eos;
+  State s;
+};
+
+}  // namespace
+
+TEST_CASE("h2_co: every parameter has a doc and a default", "[cooling][plugin]") {
+  const ParamSpec spec = plugins::H2CoCooling::describe();
+  CHECK(spec.name == "h2_co");
+  for (const ParamDef& d : spec.params()) {
+    INFO(d.name);
+    CHECK_FALSE(d.doc.empty());
+    CHECK(d.default_value.has_value());
+  }
+  CHECK(std::get<double>(*spec.find("co_abundance")->default_value) == 8.5e-5);
+  CHECK(std::get<bool>(*spec.find("cosmic_rays")->default_value) == false);
+}
+
+TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 yr -> 62.80 K)",
+          "[cooling][plugin][anchor]") {
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  Cloud c(1000, 70.0);
+  cooling.setup(c.s);
+  const double dt = 1e5 * constants::year / c.s.units.time_s;
+  cooling.energy_update(c.s, dt);
+  const Particles& p = c.s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    REQUIRE(p.T[i] == Approx(62.80).margin(0.005));  // molecular.md sec. 5
+    REQUIRE(p.u[i] == Approx(c.eos.u_of_T(p.T[i], p.rho[i])).epsilon(1e-13));
+  }
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_mean) <= 8.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_max) <= 8.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_unconverged) == 0.0);
+  // the radiated energy per unit mass (what the core books into e_rad) is dt Lambda(T1)/rho to
+  // the eq. 5.2 residual (|f| < 1e-3 u)
+  const double e = c.s.units.specific_energy_erg_g;
+  const double radiated = (c.s.u_start[0] - p.u[0]) * e;
+  const double lambda_over_rho = cooling.table().rates(8.077e-23 * 0.75 / constants::m_H, p.T[0], 0.0).total / 8.077e-23;
+  CHECK(radiated == Approx(1e5 * constants::year * lambda_over_rho).margin(1e-3 * c.s.u_start[0] * e));
+  // t_cool after the step at 62.8 K, in code time, from the metric
+  const double t_cool_min = c.s.metric(plugins::H2CoCooling::metric_t_cool_min) * c.s.units.time_s;
+  CHECK(t_cool_min == Approx(8.077e-23 * p.u[0] * e / (lambda_over_rho * 8.077e-23)).epsilon(1e-10));
+}
+
+TEST_CASE("h2_co: the start temperature comes from u_start, not from the midpoint T", "[cooling][plugin]") {
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  Cloud c(8, 70.0);
+  cooling.setup(c.s);
+  for (auto& T : c.s.particles.T) T = 300.0;  // as if eos.update had run on a predicted u
+  cooling.energy_update(c.s, 1e5 * constants::year / c.s.units.time_s);
+  CHECK(c.s.particles.T[3] == Approx(62.80).margin(0.005));
+}
+
+TEST_CASE("h2_co: heating by Q and no cooling below 5 K", "[cooling][plugin]") {
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  Cloud c(4, 4.0);
+  cooling.setup(c.s);
+  // at 4 K Lambda = 0: with Q = 0 the solve returns T0 (f(T0) = 0 exactly)
+  cooling.energy_update(c.s, 1e6 * constants::year / c.s.units.time_s);
+  CHECK(c.s.particles.T[0] == Approx(4.0).epsilon(1e-9));  // u is linear in T here: the secant is exact
+  CHECK(std::isinf(c.s.metric(plugins::H2CoCooling::metric_t_cool_min)));
+  // Q doubling u over the step from 4 K: pure heating, Lambda = 0 until 5 K, then tiny
+  Particles& p = c.s.particles;
+  const double dt = 1e3 * constants::year / c.s.units.time_s;
+  for (std::size_t i = 0; i < p.size(); ++i) p.dudt[i] = c.s.u_start[i] / dt;
+  cooling.energy_update(c.s, dt);
+  CHECK(p.T[0] > 7.0);
+  CHECK(p.T[0] < 8.0 + 1e-9);
+}
+
+TEST_CASE("h2_co: dt_limit is off by default and a fraction of t_cool when asked", "[cooling][plugin]") {
+  Cloud c(16, 70.0);
+  const plugins::H2CoCooling off(resolve_params(plugins::H2CoCooling::describe()), context());
+  CHECK(std::isinf(off.dt_limit(c.s)));
+  const plugins::H2CoCooling on(
+      resolve_params(plugins::H2CoCooling::describe(), {{"dt_cooling_factor", 0.5}}), context());
+  // t_cool(70 K) = 4.65e5 yr at the standard cloud (molecular.md 4.2: 4.6e5)
+  CHECK(on.dt_limit(c.s) * c.s.units.time_s / constants::year == Approx(0.5 * 4.6475e5).epsilon(1e-3));
+}
+
+TEST_CASE("h2_co: tabulate gives Lambda(n_tot, T) in cgs", "[cooling][plugin]") {
+  const plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  const Table t = cooling.tabulate({{36.21, 100.0}, {70.0, 100.0}});
+  REQUIRE(t.rows.size() == 4);
+  CHECK(t.rows[0][3] == Approx(3.382e-26).epsilon(2e-4));  // molecular.md sec. 5
+  CHECK(t.rows[3][3] == Approx(1.408e-24).epsilon(2e-4));
+}

@@ -1,0 +1,156 @@
+#include "molecular_eos.hpp"
+
+#include <cloudfall/errors.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <sstream>
+#include <string>
+
+namespace cloudfall::plugins {
+namespace {
+
+molecular::MolecularGasParams gas_from(const Params& p) {
+  molecular::MolecularGasParams g;
+  g.X = p.get<double>("hydrogen_fraction");
+  g.Y = p.get<double>("helium_fraction");
+  if (g.X + g.Y > 1.0 + 1e-12)
+    p.error("helium_fraction", "hydrogen_fraction + helium_fraction exceeds 1");
+  g.ortho_para = p.get<std::string>("ortho_para") == "frozen_3to1"
+                     ? molecular::OrthoPara::frozen_3to1
+                     : molecular::OrthoPara::equilibrium;
+  return g;
+}
+
+molecular::MolecularTableOptions table_from(const Params& p) {
+  molecular::MolecularTableOptions t;
+  t.T_min = p.get<double>("table_T_min");
+  t.T_max = p.get<double>("table_T_max");
+  t.points_per_decade = p.get<int>("table_points_per_decade");
+  if (!(t.T_max > t.T_min)) p.error("table_T_max", "must exceed table_T_min");
+  return t;
+}
+
+}  // namespace
+
+ParamSpec MolecularEos::describe() {
+  ParamSpec s("molecular",
+              "H/H2/He gas with H2 rotation, vibration and LTE dissociation (ML91 sec. 3, eqs. 3.1-3.12)");
+  s.optional<double>("hydrogen_fraction", 0.75, "hydrogen mass fraction X (ML91 sec. 3)").range(0.0, 1.0);
+  s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y (ML91 sec. 3); CO carries no heat")
+      .range(0.0, 1.0);
+  s.optional<std::string>("ortho_para", "equilibrium",
+                          "H2 ortho/para: equilibrium (ML91 eq. 3.9) or frozen_3to1 (molecular.md 1.7(1))")
+      .choices({"equilibrium", "frozen_3to1"});
+  s.optional<double>("table_T_min", 1.0, "lowest temperature of the table; T(u) is clamped (and counted) below it")
+      .unit("K")
+      .min_exclusive(0.0);
+  s.optional<double>("table_T_max", 1.0e5, "highest temperature of the table; T(u) is clamped (and counted) above it")
+      .unit("K")
+      .min_exclusive(0.0);
+  s.optional<int>("table_points_per_decade", 100,
+                  "accuracy of the E(H2) table: nodes per decade of T (100: T(u(T)) = T to ~1e-8)")
+      .range(4, 10000);
+  return s;
+}
+
+MolecularEos::MolecularEos(const Params& p, const RunContext& ctx)
+    : MolecularEos(gas_from(p), table_from(p), ctx.units) {}
+
+MolecularEos::MolecularEos(const molecular::MolecularGasParams& gas,
+                           const molecular::MolecularTableOptions& table, const UnitSystem& units)
+    : table_(std::make_unique<molecular::MolecularTable>(gas, table)), units_(units) {
+  if (!(units_.density_g_cm3 > 0.0) || !(units_.specific_energy_erg_g > 0.0) ||
+      !std::isfinite(units_.density_g_cm3) || !std::isfinite(units_.specific_energy_erg_g))
+    throw Error("molecular: the unit system is not initialised");
+}
+
+void MolecularEos::declare_fields(Particles& p) {
+  p.declare({dissociation_field, 1, "1", "fraction y of the hydrogen mass in atoms (ML91 eq. 3.2, 3.4)", true});
+  p.declare({mu_field, 1, "1", "mean molecular weight mu in units of m_H (ML91 eq. 3.12)", true});
+}
+
+void MolecularEos::setup(State& s) {
+  s.declare_metric(out_of_range_metric, "EOS states clamped to the table's temperature range so far");
+}
+
+double MolecularEos::u_of_T(double T, double rho) const {
+  return table_->u(T, rho * units_.density_g_cm3) / units_.specific_energy_erg_g;
+}
+
+double MolecularEos::T_of_u(double u, double rho) const {
+  return table_->T_of_u(u * units_.specific_energy_erg_g, rho * units_.density_g_cm3);
+}
+
+double MolecularEos::mean_molecular_weight(double T, double rho) const {
+  const double y = molecular::dissociation_fraction(T, rho * units_.density_g_cm3, table_->gas());
+  return molecular::mean_molecular_weight(y, table_->gas());
+}
+
+void MolecularEos::initialise(State& s) {
+  Particles& p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (std::isnan(p.u[i])) {
+      if (!(std::isfinite(p.T[i]) && p.T[i] > 0.0)) {
+        std::ostringstream msg;
+        msg << "molecular: particle " << p.id[i] << " has neither an energy nor a temperature > 0";
+        throw Error(msg.str());
+      }
+      p.u[i] = u_of_T(p.T[i], p.rho[i]);
+    }
+  }
+  update(s);
+}
+
+void MolecularEos::update(State& s) {
+  Particles& p = s.particles;
+  double* y = p.field(dissociation_field);
+  double* mu = p.field(mu_field);
+  const molecular::MolecularTable& table = *table_;
+  const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
+  const double P_unit = units_.pressure_dyn_cm2, v_unit = units_.velocity_cm_s;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t si = 0; si < n; ++si) {
+    const auto i = static_cast<std::size_t>(si);
+    const double rho = p.rho[i] * rho_unit;
+    const double guess = std::isfinite(p.T[i]) ? p.T[i] : 0.0;  // last T speeds up the inversion
+    const double T = table.T_of_u(p.u[i] * e_unit, rho, guess);
+    const molecular::MolecularState st = table.state(T, rho);
+    p.T[i] = T;
+    p.P[i] = st.P / P_unit;     // eq. 3.11
+    p.cs[i] = st.c_s / v_unit;  // c_s^2 = Gamma_1 P / rho
+    y[i] = st.y;
+    mu[i] = st.mu;
+  }
+  s.set_metric(out_of_range_metric, static_cast<double>(table.out_of_range_count()));
+}
+
+void MolecularEos::finish(State& s) {
+  if (s.log && table_->out_of_range_count() > 0) {
+    std::ostringstream msg;
+    msg << "molecular: " << table_->out_of_range_count() << " EOS evaluations were outside ["
+        << table_->T_min() << ", " << table_->T_max() << "] K and clamped";
+    s.log->warn(msg.str());
+  }
+}
+
+std::vector<TableAxis> MolecularEos::tabulate_axes() const {
+  return {{"rho", "g/cm^3", "gas density"}, {"T", "K", "temperature"}};
+}
+
+Table MolecularEos::tabulate(const std::vector<std::vector<double>>& axes) const {
+  Table t;
+  t.columns = {"rho[g/cm^3]", "T[K]",   "u[erg/g]", "P[dyn/cm^2]",     "cs[cm/s]",
+               "y",           "mu",     "gamma_u",  "Gamma_1",         "f_tot[K]"};
+  for (double rho : axes.at(0)) {
+    for (double T : axes.at(1)) {
+      const molecular::MolecularState st = table_->state(T, rho);
+      t.rows.push_back({rho, T, st.u, st.P, st.c_s, st.y, st.mu, 1.0 + st.P / (rho * st.u), st.gamma,
+                        molecular::f_tot(T, table_->gas().ortho_para)});
+    }
+  }
+  return t;
+}
+
+}  // namespace cloudfall::plugins

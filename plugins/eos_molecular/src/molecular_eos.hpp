@@ -1,0 +1,43 @@
+// The `molecular` equation of state: H / H2 / He gas in LTE dissociation equilibrium,
+// Monaghan & Lattanzio (1991) sec. 3 (eqs. 3.1-3.12), tabulated at start-up (molecular_table.hpp).
+#pragma once
+
+#include <cloudfall/params.hpp>
+#include <cloudfall/roles/eos.hpp>
+
+#include <memory>
+
+#include "molecular_table.hpp"
+
+namespace cloudfall::plugins {
+
+class MolecularEos final : public Eos {
+ public:
+  static ParamSpec describe();
+  MolecularEos(const Params& p, const RunContext& ctx);
+  MolecularEos(const molecular::MolecularGasParams& gas,
+               const molecular::MolecularTableOptions& table, const UnitSystem& units);
+
+  void declare_fields(Particles& p) override;
+  void setup(State& s) override;
+  void initialise(State& s) override;
+  void update(State& s) override;
+  void finish(State& s) override;
+  double u_of_T(double T, double rho) const override;
+  double T_of_u(double u, double rho) const override;
+  double mean_molecular_weight(double T, double rho) const override;
+  std::vector<TableAxis> tabulate_axes() const override;
+  Table tabulate(const std::vector<std::vector<double>>& axes) const override;
+
+  const molecular::MolecularTable& table() const { return *table_; }
+
+  static constexpr const char* dissociation_field = "H2DissociationFraction";
+  static constexpr const char* mu_field = "MeanMolecularWeight";
+  static constexpr const char* out_of_range_metric = "eos.out_of_table";
+
+ private:
+  std::unique_ptr<molecular::MolecularTable> table_;  // owns the atomic out-of-range counter
+  UnitSystem units_;
+};
+
+}  // namespace cloudfall::plugins
