@@ -29,7 +29,9 @@ cooling:
   T_cutoff_h2: 50 K              # H2 terms = 0 below
   hydrogen_fraction: 0.75        # must match the EOS
   helium_fraction: 0.25
-  stop_rule: paper               # ML91 eq. 5.2; step_relative is more accurate for small steps
+  stop_rule: step_relative       # paper = ML91 eq. 5.2 (over-cools short steps by ~10%, README)
+  substep_cooling_times: 0.008   # sub-cycle eq. 5.1 in steps of 0.008 t_cool (0: one solve, ML91)
+  max_substeps: 256
   relative_tolerance: 1.0e-3
   T_floor: 1 K
   T_ceiling: 1.0e5 K

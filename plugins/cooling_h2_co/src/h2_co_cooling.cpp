@@ -41,12 +41,19 @@ cooling::CoolingTableOptions table_from(const Params& p) {
 
 cooling::ImplicitEnergyOptions solver_from(const Params& p) {
   cooling::ImplicitEnergyOptions o;
-  o.stop_rule = p.get<std::string>("stop_rule") == "step_relative" ? cooling::ImplicitStopRule::step_relative
-                                                                     : cooling::ImplicitStopRule::paper;
+  o.stop_rule = p.get<std::string>("stop_rule") == "paper" ? cooling::ImplicitStopRule::paper
+                                                             : cooling::ImplicitStopRule::step_relative;
   o.relative_tolerance = p.get<double>("relative_tolerance");
   o.T_floor = p.get<double>("T_floor");
   o.T_ceiling = p.get<double>("T_ceiling");
   if (!(o.T_ceiling > o.T_floor)) p.error("T_ceiling", "must exceed T_floor");
+  return o;
+}
+
+cooling::SubcyclingOptions subcycling_from(const Params& p) {
+  cooling::SubcyclingOptions o;
+  o.substep_cooling_times = p.get<double>("substep_cooling_times");
+  o.max_substeps = p.get<int>("max_substeps");
   return o;
 }
 
@@ -78,12 +85,17 @@ ParamSpec H2CoCooling::describe() {
       .range(0.0, 1.0);
   s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y, to read y from the EOS's mu (match the EOS)")
       .range(0.0, 1.0);
-  s.optional<std::string>("stop_rule", "paper",
-                          "implicit solve stop test: paper (ML91 eq. 5.2) or step_relative (see README)")
+  s.optional<std::string>("stop_rule", "step_relative",
+                          "implicit solve stop test: step_relative, or paper (ML91 eq. 5.2; over-cools short steps, see README)")
       .choices({"paper", "step_relative"});
   s.optional<double>("relative_tolerance", 1e-3, "tolerance of the stop test (ML91 eq. 5.2: 1e-3)")
       .min_exclusive(0.0)
       .max(0.1);
+  s.optional<double>("substep_cooling_times", 0.008,
+                     "sub-cycle eq. 5.1 when dt exceeds this many cooling times u rho/Lambda (at the start of the "
+                     "step): n = ceil(dt / (this t_cool)) equal sub-steps; 0: one solve per step (ML91)")
+      .min(0.0);
+  s.optional<int>("max_substeps", 256, "cap on the number of eq.-5.1 sub-steps per particle and step").range(1, 100000);
   s.optional<double>("T_floor", 1.0, "lowest temperature the implicit solve may return").unit("K").min_exclusive(0.0);
   s.optional<double>("T_ceiling", 1.0e5, "highest temperature the implicit solve may return (and table edge)")
       .unit("K")
@@ -98,14 +110,17 @@ ParamSpec H2CoCooling::describe() {
 
 H2CoCooling::H2CoCooling(const Params& p, const RunContext& ctx)
     : H2CoCooling(cooling_from(p), table_from(p), solver_from(p), p.get<double>("hydrogen_fraction"),
-                  p.get<double>("helium_fraction"), p.get<double>("dt_cooling_factor"), ctx.units) {}
+                  p.get<double>("helium_fraction"), p.get<double>("dt_cooling_factor"), ctx.units,
+                  subcycling_from(p)) {}
 
 H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
                          const cooling::CoolingTableOptions& table,
                          const cooling::ImplicitEnergyOptions& solver, double hydrogen_fraction,
-                         double helium_fraction, double dt_cooling_factor, const UnitSystem& units)
+                         double helium_fraction, double dt_cooling_factor, const UnitSystem& units,
+                         const cooling::SubcyclingOptions& subcycling)
     : table_(cooling, table),
       solver_(solver),
+      subcycling_(subcycling),
       X_(hydrogen_fraction),
       Y_(helium_fraction),
       dt_cooling_factor_(dt_cooling_factor),
@@ -117,10 +132,13 @@ H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
 
 void H2CoCooling::setup(State& s) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
-  s.declare_metric(metric_evals_mean, "mean evaluations of f (eq. 5.1) per implicit solve in the last step");
-  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
+  s.declare_metric(metric_evals_mean, "mean evaluations of f (eq. 5.1) per implicit solve (sub-step) in the last step");
+  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve (sub-step) in the last step");
+  s.declare_metric(metric_substeps_mean, "mean eq.-5.1 sub-steps per particle in the last step (1: no sub-cycling)");
+  s.declare_metric(metric_substeps_max, "largest number of eq.-5.1 sub-steps of one particle in the last step");
   s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
-  s.declare_metric(metric_unconverged, "implicit solves so far that ended on the floor, ceiling or iteration cap");
+  s.declare_metric(metric_unconverged,
+                   "particle updates so far with a sub-step solve that ended on the floor, ceiling or iteration cap");
 }
 
 double H2CoCooling::dissociation_from_mu(double mu) const {
@@ -136,41 +154,48 @@ void H2CoCooling::energy_update(State& s, double dt) {
   const double t_unit = units_.time_s;
   const double dt_s = dt * t_unit;
   const double nH_per_rho = X_ / constants::m_H;  // n_tot = rho X / m_H
-  long long evaluations = 0, unconverged = 0;
-  int evaluations_max = 0;
+  long long evaluations = 0, substeps = 0, unconverged = 0;
+  int evaluations_max = 0, substeps_max = 0;
   double t_cool_min = std::numeric_limits<double>::infinity();
 
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluations, unconverged) \
-    reduction(max : evaluations_max) reduction(min : t_cool_min)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluations, substeps, unconverged) \
+    reduction(max : evaluations_max, substeps_max) reduction(min : t_cool_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
     const auto i = static_cast<std::size_t>(si);
     const double rho_code = p.rho[i];  // rho_half on entry (molecular.md 1.7(2): u(T1) at rho_half)
-    cooling::ImplicitEnergyProblem prob;
-    prob.rho = rho_code * rho_unit;
-    prob.n = prob.rho * nH_per_rho;
-    prob.dt = dt_s;
+    cooling::ImplicitEnergyStep step;
+    step.rho = rho_code * rho_unit;
+    step.n = step.rho * nH_per_rho;
+    step.dt = dt_s;
     // T0 from u at the start of the step (p.T may already hold the midpoint temperature)
-    prob.T0 = eos.T_of_u(s.u_start[i], rho_code);
-    prob.target = (s.u_start[i] + dt * p.dudt[i]) * e_unit;  // u(T0) + dt Q_half, erg/g
+    step.T0 = eos.T_of_u(s.u_start[i], rho_code);
+    step.u_start = s.u_start[i] * e_unit;  // erg/g
+    step.heating = dt * p.dudt[i] * e_unit;  // dt Q_half, erg/g (held constant over sub-steps)
     auto u_of_T = [&](double T) { return eos.u_of_T(T, rho_code) * e_unit; };
     auto net_cooling = [&](double n_tot, double T) {
       const double y = dissociation_from_mu(eos.mean_molecular_weight(T, rho_code));
       return table_.rates(n_tot, T, y).total;
     };
-    const cooling::ImplicitEnergyResult r = cooling::solve_temperature(prob, u_of_T, net_cooling, solver_);
+    const cooling::SubcycledEnergyResult r =
+        cooling::integrate_energy(step, u_of_T, net_cooling, solver_, subcycling_);
     p.u[i] = r.u1 / e_unit;
     p.T[i] = r.T1;
     evaluations += r.evaluations;
-    evaluations_max = std::max(evaluations_max, r.evaluations);
+    substeps += r.substeps;
+    evaluations_max = std::max(evaluations_max, r.max_evaluations);
+    substeps_max = std::max(substeps_max, r.substeps);
     if (r.status != cooling::ImplicitEnergyStatus::converged) ++unconverged;
-    const double net = net_cooling(prob.n, r.T1);
-    if (net != 0.0) t_cool_min = std::min(t_cool_min, prob.rho * r.u1 / std::abs(net) / t_unit);
+    const double net = net_cooling(step.n, r.T1);
+    if (net != 0.0) t_cool_min = std::min(t_cool_min, step.rho * r.u1 / std::abs(net) / t_unit);
   }
-  solves_ += n;
+  solves_ += substeps;
+  updates_ += n;
   evaluations_ += evaluations;
   unconverged_ += unconverged;
-  s.set_metric(metric_evals_mean, n > 0 ? static_cast<double>(evaluations) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_evals_mean, substeps > 0 ? static_cast<double>(evaluations) / static_cast<double>(substeps) : 0.0);
   s.set_metric(metric_evals_max, evaluations_max);
+  s.set_metric(metric_substeps_mean, n > 0 ? static_cast<double>(substeps) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_substeps_max, substeps_max);
   s.set_metric(metric_t_cool_min, t_cool_min);
   s.set_metric(metric_unconverged, static_cast<double>(unconverged_));
 }
@@ -202,8 +227,10 @@ double H2CoCooling::dt_limit(const State& s) const {
 void H2CoCooling::finish(State& s) {
   if (!s.log || solves_ == 0) return;
   std::ostringstream msg;
-  msg << "h2_co: " << solves_ << " implicit solves, " << static_cast<double>(evaluations_) / solves_
-      << " evaluations of f per solve on average, " << unconverged_ << " not converged";
+  msg << "h2_co: " << updates_ << " particle updates, " << solves_ << " implicit solves ("
+      << static_cast<double>(solves_) / static_cast<double>(updates_) << " sub-steps per update), "
+      << static_cast<double>(evaluations_) / static_cast<double>(solves_)
+      << " evaluations of f per solve on average, " << unconverged_ << " updates not converged";
   (unconverged_ > 0 ? s.log->warn(msg.str()) : s.log->info(msg.str()));
 }
 

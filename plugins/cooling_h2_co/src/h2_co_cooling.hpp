@@ -16,10 +16,12 @@ class H2CoCooling final : public Cooling {
   H2CoCooling(const Params& p, const RunContext& ctx);
   H2CoCooling(const cooling::CoolingOptions& cooling, const cooling::CoolingTableOptions& table,
               const cooling::ImplicitEnergyOptions& solver, double hydrogen_fraction,
-              double helium_fraction, double dt_cooling_factor, const UnitSystem& units);
+              double helium_fraction, double dt_cooling_factor, const UnitSystem& units,
+              const cooling::SubcyclingOptions& subcycling = {});
 
   void setup(State& s) override;
-  void energy_update(State& s, double dt) override;  // eq. 5.1 per particle, OpenMP inside
+  // eq. 5.1 per particle (sub-cycled when dt > substep_cooling_times t_cool), OpenMP inside
+  void energy_update(State& s, double dt) override;
   double dt_limit(const State& s) const override;
   void finish(State& s) override;
   std::vector<TableAxis> tabulate_axes() const override;
@@ -30,6 +32,8 @@ class H2CoCooling final : public Cooling {
   // stats.csv columns, set at every energy_update
   static constexpr const char* metric_evals_mean = "cooling.evals_mean";
   static constexpr const char* metric_evals_max = "cooling.evals_max";
+  static constexpr const char* metric_substeps_mean = "cooling.substeps_mean";
+  static constexpr const char* metric_substeps_max = "cooling.substeps_max";
   static constexpr const char* metric_t_cool_min = "cooling.t_cool_min";
   static constexpr const char* metric_unconverged = "cooling.unconverged";
 
@@ -41,10 +45,11 @@ class H2CoCooling final : public Cooling {
 
   cooling::CoolingTable table_;
   cooling::ImplicitEnergyOptions solver_;
+  cooling::SubcyclingOptions subcycling_;
   double X_, Y_;
   double dt_cooling_factor_;
   UnitSystem units_;
-  long long solves_ = 0, evaluations_ = 0, unconverged_ = 0;
+  long long updates_ = 0, solves_ = 0, evaluations_ = 0, unconverged_ = 0;
 };
 
 }  // namespace cloudfall::plugins

@@ -7,6 +7,11 @@
 // Bracketing from T0 (f increases with T where Lambda does), then one bisection followed by
 // fixed cycles [secant, secant, bisection] on the bracket. No derivatives: Lambda is
 // discontinuous (zero for T <= 5 K, H2 terms from 50 K).
+//
+// Eq. 5.1 is one backward-Euler step, first order in dt. `integrate_energy` (below) sub-cycles
+// it: a step longer than `substep_cooling_times` cooling times is split into equal sub-steps,
+// each an eq.-5.1 solve with the same Q_half, rho_half and n_half (operator splitting, Q held
+// constant over the step).
 #pragma once
 
 #include <algorithm>
@@ -38,7 +43,7 @@ struct ImplicitEnergyProblem {
 };
 
 struct ImplicitEnergyOptions {
-  ImplicitStopRule stop_rule = ImplicitStopRule::paper;
+  ImplicitStopRule stop_rule = ImplicitStopRule::step_relative;  // the plugin's default
   double T_floor = 1.0;              // K: lowest admissible T1 (T > 0 always)
   double T_ceiling = 1.0e5;          // K: highest admissible T1
   double relative_tolerance = 1e-3;  // eq. 5.2 |f/target| (step_relative: |f/f(T0)|, bracket)
@@ -173,6 +178,81 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
     if (done) return finish(Tn, un, ImplicitEnergyStatus::converged);
   }
   return finish(Tn, un, ImplicitEnergyStatus::iteration_limit);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sub-cycled update: dt split into n equal sub-steps h = dt/n, each solved by eq. 5.1 with
+//   target_k = u_k + h Q_half   (u_0 = u_start, u_{k+1} = u(T_{k+1}))
+// and the same rho_half / n_half, so that u_n = u_start + dt Q_half - sum_k h Lambda(T_{k+1})/rho
+// (up to each solve's residual): the energy radiated is still u_start + dt Q - u1.
+// n = ceil(dt / (substep_cooling_times t_cool)), t_cool = rho u_start / |Lambda - Gamma|(n, T0)
+// at the start of the step, capped at max_substeps; n = 1 (one solve, the paper) when
+// substep_cooling_times = 0, max_substeps = 1 or Lambda - Gamma = 0 at T0.
+
+// Defaults are the plugin's (README): eq. 5.1 is first order with a global error in T of about
+// 0.9 substep_cooling_times on the static parcel at 0.5 tau, so 1% needs <= 0.01 (0.008: 0.72%).
+struct SubcyclingOptions {
+  double substep_cooling_times = 0.008;  // sub-step length in cooling times (0: no sub-cycling)
+  int max_substeps = 256;                // cap on the number of sub-steps per step
+};
+
+struct ImplicitEnergyStep {
+  double T0 = 0.0;       // K, temperature at the start of the step (T(u_start))
+  double u_start = 0.0;  // erg/g, u at the start of the step
+  double heating = 0.0;  // erg/g, dt Q_half (the whole step's SPH heating)
+  double dt = 0.0;       // s
+  double rho = 0.0;      // g/cm^3, rho_half
+  double n = 0.0;        // cm^-3, n_half
+};
+
+struct SubcycledEnergyResult {
+  double T1 = 0.0;          // K, after the last sub-step
+  double u1 = 0.0;          // erg/g, u(T1)
+  int substeps = 0;         // eq.-5.1 solves made
+  int evaluations = 0;      // evaluations of f, all sub-steps
+  int max_evaluations = 0;  // largest number of evaluations in one sub-step solve
+  ImplicitEnergyStatus status = ImplicitEnergyStatus::converged;  // first sub-step that was not
+};
+
+// Number of sub-steps for a step dt at cooling time t_cool (t_cool <= 0 or not finite: 1).
+inline int substep_count(double dt, double t_cool, const SubcyclingOptions& s) {
+  if (!(s.substep_cooling_times > 0.0) || s.max_substeps <= 1) return 1;
+  if (!(t_cool > 0.0) || !std::isfinite(t_cool) || !(dt > 0.0)) return 1;
+  const double ratio = dt / (s.substep_cooling_times * t_cool);  // may be inf: then the cap
+  if (!(ratio < static_cast<double>(s.max_substeps))) return s.max_substeps;
+  return std::max(1, static_cast<int>(std::ceil(ratio)));
+}
+
+template <class UofT, class NetCooling>
+SubcycledEnergyResult integrate_energy(const ImplicitEnergyStep& step, UofT&& u_of_T,
+                                       NetCooling&& net_cooling, const ImplicitEnergyOptions& o,
+                                       const SubcyclingOptions& s) {
+  int n_sub = 1;
+  if (s.substep_cooling_times > 0.0 && s.max_substeps > 1 && step.T0 > 0.0 &&
+      std::isfinite(step.T0)) {
+    const double net = net_cooling(step.n, step.T0);  // Lambda - Gamma at the start of the step
+    if (net != 0.0) n_sub = substep_count(step.dt, step.rho * step.u_start / std::abs(net), s);
+  }
+  const double h = step.dt / n_sub, h_heating = step.heating / n_sub;
+  ImplicitEnergyProblem p;
+  p.T0 = step.T0;
+  p.target = step.u_start + h_heating;
+  p.dt = h;
+  p.rho = step.rho;
+  p.n = step.n;
+  SubcycledEnergyResult out;
+  for (int k = 0; k < n_sub; ++k) {
+    const ImplicitEnergyResult r = solve_temperature(p, u_of_T, net_cooling, o);
+    out.T1 = r.T1;
+    out.u1 = r.u1;
+    out.evaluations += r.evaluations;
+    out.max_evaluations = std::max(out.max_evaluations, r.evaluations);
+    if (out.status == ImplicitEnergyStatus::converged) out.status = r.status;
+    p.T0 = r.T1;
+    p.target = r.u1 + h_heating;
+  }
+  out.substeps = n_sub;
+  return out;
 }
 
 }  // namespace cloudfall::cooling

@@ -67,7 +67,11 @@ TEST_CASE("h2_co: every parameter has a doc and a default", "[cooling][plugin]")
 
 TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 yr -> 62.80 K)",
           "[cooling][plugin][anchor]") {
-  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  // the anchor is one eq.-5.1 solve of the whole step with the paper's stop rule (62.804 K; the
+  // step-relative default gives 62.808 K against the exact root 62.807 K, next test case)
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe(),
+                                              {{"substep_cooling_times", 0.0}, {"stop_rule", std::string("paper")}}),
+                               context());
   Cloud c(1000, 70.0);
   cooling.setup(c.s);
   const double dt = 1e5 * constants::year / c.s.units.time_s;
@@ -80,6 +84,8 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
   CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_mean) <= 8.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_max) <= 8.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_unconverged) == 0.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_mean) == 1.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_max) == 1.0);
   // the radiated energy per unit mass (what the core books into e_rad) is dt Lambda(T1)/rho to
   // the eq. 5.2 residual (|f| < 1e-3 u)
   const double e = c.s.units.specific_energy_erg_g;
@@ -92,12 +98,50 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
 }
 
 TEST_CASE("h2_co: the start temperature comes from u_start, not from the midpoint T", "[cooling][plugin]") {
-  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  plugins::H2CoCooling cooling(
+      resolve_params(plugins::H2CoCooling::describe(), {{"substep_cooling_times", 0.0}}), context());
   Cloud c(8, 70.0);
   cooling.setup(c.s);
   for (auto& T : c.s.particles.T) T = 300.0;  // as if eos.update had run on a predicted u
   cooling.energy_update(c.s, 1e5 * constants::year / c.s.units.time_s);
-  CHECK(c.s.particles.T[3] == Approx(62.80).margin(0.005));
+  CHECK(c.s.particles.T[3] == Approx(62.807).margin(0.005));  // exact root of eq. 5.1
+}
+
+TEST_CASE("h2_co: the default sub-cycles eq. 5.1 and follows du/dt = -Lambda/rho", "[cooling][plugin][subcycling]") {
+  // defaults: step_relative, substep_cooling_times = 0.008, max_substeps = 256. A 1e5 yr step at
+  // 70 K (t_cool = 4.6475e5 yr) is split into ceil(1e5 / (0.008 * 4.6475e5)) = 27 sub-steps.
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  Cloud c(64, 70.0);
+  cooling.setup(c.s);
+  const double dt = 1e5 * constants::year / c.s.units.time_s;
+  cooling.energy_update(c.s, dt);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_mean) == 27.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_max) == 27.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_mean) <= 8.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_unconverged) == 0.0);
+  // RK4 of dT/dt = -(Lambda/rho) / (du/dT) through the same EOS and table, 2000 steps (converged
+  // far below the bound): backward Euler sub-steps of 0.008 t_cool lag it by ~0.1%; 0.5% bounds
+  // that, while the single solve (62.80 K) is 2.3% off and fails.
+  const double rho = 8.077e-23, e = c.s.units.specific_energy_erg_g, rho_code = c.s.particles.rho[0];
+  const double n_tot = rho * 0.75 / constants::m_H;
+  auto rhs = [&](double T) {
+    const double dT = 1e-4 * T;
+    const double du_dT = (c.eos.u_of_T(T + dT, rho_code) - c.eos.u_of_T(T - dT, rho_code)) * e / (2 * dT);
+    return -cooling.table().rates(n_tot, T, 0.0).total / rho / du_dT;
+  };
+  double T = 70.0;
+  const int steps = 2000;
+  const double h = 1e5 * constants::year / steps;
+  for (int k = 0; k < steps; ++k) {
+    const double k1 = rhs(T), k2 = rhs(T + 0.5 * h * k1), k3 = rhs(T + 0.5 * h * k2), k4 = rhs(T + h * k3);
+    T += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  WARN("1e5 yr from 70 K: sub-cycled " << c.s.particles.T[0] << " K, RK4 " << T << " K");
+  CHECK(c.s.particles.T[0] == Approx(T).epsilon(5e-3));
+  CHECK(c.s.particles.T[0] < 62.80);
+  // energy bookkeeping: u1 = u(T1) exactly, below u_start (pure cooling)
+  CHECK(c.s.particles.u[0] == Approx(c.eos.u_of_T(c.s.particles.T[0], rho_code)).epsilon(1e-13));
+  CHECK(c.s.particles.u[0] < c.s.u_start[0]);
 }
 
 TEST_CASE("h2_co: heating by Q and no cooling below 5 K", "[cooling][plugin]") {

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "cooling_test_support.hpp"
 #include "h2_co_constants.hpp"
@@ -52,13 +53,24 @@ double exact_root(const Parcel& p, double T0, double dt, double Q) {
 
 const double year = constants::year;
 
+ImplicitEnergyOptions paper() {
+  ImplicitEnergyOptions o;
+  o.stop_rule = ImplicitStopRule::paper;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("molecular.md sec. 5 anchor: 70 K, n = 36.21, Q = 0, dt = 1e5 yr -> 62.80 K",
           "[implicit][anchor]") {
   const Parcel p = parcel(36.21);
-  const auto r = step(p, 70.0, 1e5 * year, 0.0);
-  // molecular.md sec. 3: reference implementation 62.804 K in 7 evaluations, exact root 62.807 K
+  // molecular.md sec. 3 (the paper's algorithm): reference implementation 62.804 K in 7
+  // evaluations, exact root 62.807 K; the step-relative rule (the default) must agree
+  const auto r = step(p, 70.0, 1e5 * year, 0.0, paper());
+  const auto r_default = step(p, 70.0, 1e5 * year, 0.0);
+  CHECK(r_default.status == ImplicitEnergyStatus::converged);
+  CHECK(r_default.T1 == Approx(62.807).margin(0.005));
+  CHECK(r_default.evaluations <= 8);
   CHECK(r.status == ImplicitEnergyStatus::converged);
   CHECK(r.T1 == Approx(62.80).margin(0.005));
   CHECK(exact_root(p, 70.0, 1e5 * year, 0.0) == Approx(62.807).margin(0.0005));
@@ -157,7 +169,7 @@ TEST_CASE("stress, step-relative rule: every solve within 1% of its change and o
 TEST_CASE("stress, paper rule (eq. 5.2): converges, bounded; measured accuracy", "[implicit]") {
   // The paper's rule gives no accuracy bound that holds everywhere (see implicit_energy.hpp):
   // we assert convergence, 0 < T1 <= T0 and the cost, and report the measured error.
-  const auto s = stress(ImplicitEnergyOptions{}, [](double, double) { return -1.0; });
+  const auto s = stress(paper(), [](double, double) { return -1.0; });
   WARN("paper stress: " << s.solves << " solves, mean evaluations " << s.mean_evaluations << ", max "
                         << s.max_evaluations << ", worst |T1-T*|/T* " << s.worst_relative_error
                         << ", solves off by > 1%: " << s.over_one_percent);
@@ -200,7 +212,101 @@ TEST_CASE("a root on the 50 K discontinuity ends at the jump", "[implicit]") {
   const double below = residual(p, 70.0, dt, 0.0, 50.0 * (1 - 1e-12));
   const double above = residual(p, 70.0, dt, 0.0, 50.0);
   const double Q = 0.5 * (below + above) / dt;  // puts zero half-way up the jump
-  const auto r = step(p, 70.0, dt, Q);
+  const auto r = step(p, 70.0, dt, Q, paper());
   CHECK(r.status == ImplicitEnergyStatus::converged);
   CHECK(r.T1 == Approx(50.0).margin(0.2));
+  // step-relative: the Illinois bracket closes onto the jump from both sides
+  const auto r_default = step(p, 70.0, dt, Q);
+  CHECK(r_default.status == ImplicitEnergyStatus::converged);
+  CHECK(r_default.T1 == Approx(50.0).margin(0.2));
+  CHECK(r.T1 == Approx(50.0).margin(0.2));
+}
+
+namespace {
+
+ImplicitEnergyStep whole_step(const Parcel& p, double T0, double dt, double Q) {
+  ImplicitEnergyStep s;
+  s.T0 = T0;
+  s.u_start = p.u(T0);
+  s.heating = dt * Q;
+  s.dt = dt;
+  s.rho = p.rho;
+  s.n = p.n;
+  return s;
+}
+
+SubcycledEnergyResult subcycled(const Parcel& p, double T0, double dt, double Q, const SubcyclingOptions& sub,
+                                const ImplicitEnergyOptions& o = {}) {
+  return integrate_energy(whole_step(p, T0, dt, Q), [&](double T) { return p.u(T); },
+                          [&](double n, double T) { return p.net_cooling(n, T); }, o, sub);
+}
+
+}  // namespace
+
+TEST_CASE("sub-step count: ceil(dt / (k t_cool)), capped, 1 when off", "[implicit][subcycling]") {
+  SubcyclingOptions s;
+  s.substep_cooling_times = 0.2;
+  s.max_substeps = 64;
+  CHECK(substep_count(0.1, 1.0, s) == 1);   // dt < k t_cool
+  CHECK(substep_count(0.2, 1.0, s) == 1);   // exactly one sub-step length
+  CHECK(substep_count(0.21, 1.0, s) == 2);
+  CHECK(substep_count(10.0, 1.0, s) == 50);
+  CHECK(substep_count(100.0, 1.0, s) == 64);  // cap
+  CHECK(substep_count(1.0, 0.0, s) == 1);     // no cooling: nothing to resolve
+  CHECK(substep_count(1.0, std::numeric_limits<double>::infinity(), s) == 1);
+  CHECK(substep_count(1.0, 1e-300, s) == 64);  // ratio overflows to inf: the cap
+  s.substep_cooling_times = 0.0;
+  CHECK(substep_count(100.0, 1.0, s) == 1);
+  s.substep_cooling_times = 0.2;
+  s.max_substeps = 1;
+  CHECK(substep_count(100.0, 1.0, s) == 1);
+}
+
+TEST_CASE("sub-cycling: off is the single eq. 5.1 solve; on, n solves with Q held constant",
+          "[implicit][subcycling]") {
+  const Parcel p = parcel(36.21);
+  const double dt = 1e6 * year;  // ~2.2 t_cool at 70 K
+  SubcyclingOptions off;
+  off.substep_cooling_times = 0.0;
+  const auto single = step(p, 70.0, dt, 0.0);
+  const auto r_off = subcycled(p, 70.0, dt, 0.0, off);
+  CHECK(r_off.substeps == 1);
+  CHECK(r_off.T1 == single.T1);
+  CHECK(r_off.evaluations == single.evaluations);
+  // on: n = ceil(dt / (0.25 t_cool)), the same as n manual eq.-5.1 solves of dt/n
+  SubcyclingOptions on;
+  on.substep_cooling_times = 0.25;
+  on.max_substeps = 256;
+  const double Q = 0.3 * p.u(70.0) / dt;  // some heating too
+  const double t_cool = p.rho * p.u(70.0) / p.net_cooling(p.n, 70.0);
+  const int n = static_cast<int>(std::ceil(dt / (0.25 * t_cool)));
+  const auto r = subcycled(p, 70.0, dt, Q, on);
+  REQUIRE(r.substeps == n);
+  double T = 70.0, u = p.u(70.0);
+  int evaluations = 0;
+  for (int k = 0; k < n; ++k) {
+    ImplicitEnergyProblem prob;
+    prob.T0 = T;
+    prob.target = u + dt / n * Q;
+    prob.dt = dt / n;
+    prob.rho = p.rho;
+    prob.n = p.n;
+    const auto rk = solve_temperature(prob, [&](double T1) { return p.u(T1); },
+                                      [&](double n_, double T1) { return p.net_cooling(n_, T1); });
+    T = rk.T1;
+    u = rk.u1;
+    evaluations += rk.evaluations;
+  }
+  CHECK(r.T1 == T);
+  CHECK(r.u1 == u);
+  CHECK(r.evaluations == evaluations);
+  CHECK(r.status == ImplicitEnergyStatus::converged);
+  // mean per solve within the issue's 8; one sub-step crossing the 50 K H2 switch-on needs a few
+  // more (measured 10), so the single worst solve is bounded loosely
+  CHECK(r.evaluations <= 8 * r.substeps);
+  CHECK(r.max_evaluations <= 16);
+  // a pure-heating step (Lambda = 0 at 4 K, T stays below 5 K): sub-cycling is not triggered
+  const auto cold = subcycled(p, 4.0, dt, 0.0, on);
+  CHECK(cold.substeps == 1);
+  CHECK(cold.T1 == Approx(4.0).epsilon(1e-9));
 }
