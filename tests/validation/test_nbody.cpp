@@ -34,9 +34,11 @@ TEST_CASE("a cold uniform sphere follows the analytic free-fall solution", "[val
     auto r = lagrangian_radii(p, f);
     const double c = collapse_factor(t);
     for (std::size_t k = 0; k < f.size(); ++k) {
-      // 2% (the issue's bound). With N = 8000 a Lagrangian radius has a sampling scatter of about
-      // (f(1-f)/N)^(1/2) / (3 f) ~ 0.2-0.3%; softening 0.01 and the time step change the collapse
-      // by far less than that at t <= 0.81 t_ff, when the sphere is still larger than 0.5 R.
+      // 2% (the issue's bound). The bcc sphere of 4015 particles has a lattice discreteness in
+      // M(<r) of about 3 (a/4) / r ~ 0.5-1% in radius at these mass fractions (a = 0.128), and
+      // d ln r / d(t/t_ff) = -3 at t = 0.81 t_ff amplifies any error of the effective free-fall
+      // time; softening 0.01 and dt = 0.005 contribute < 0.1%. Measured: at most 1.3%. A random
+      // sphere at N = 8000 is 2.2% off at f = 0.25 (Poisson noise), hence the lattice.
       INFO("t = " << t << ", mass fraction " << f[k] << ": r = " << r[k] << ", analytic " << r0[k] * c);
       CHECK(r[k] == Approx(r0[k] * c).epsilon(0.02));
     }

@@ -1,0 +1,32 @@
+// `direct`: softened direct-summation self-gravity (physics.md §4), G = 1 in code units.
+#pragma once
+
+#include <cloudfall/params.hpp>
+#include <cloudfall/roles/gravity.hpp>
+
+#include <vector>
+
+#include "direct_sum.hpp"
+
+namespace cloudfall::plugins {
+
+class DirectGravity final : public Gravity {
+ public:
+  static ParamSpec describe();
+  DirectGravity(const Params& params, const RunContext& context);
+
+  void setup(State& state) override;
+  void accelerations(State& state) override;
+  double dt_limit(const State& state) const override;
+
+  direct_gravity::SofteningMode mode() const { return mode_; }
+
+ private:
+  direct_gravity::SofteningMode mode_;
+  double softening_;         // fixed ε (code length)
+  double softening_factor_;  // ε_i = factor × h_i
+  double dt_factor_;         // 0: no time-step limit
+  std::vector<double> eps_, gx_, gy_, gz_, phi_;  // scratch, kept for dt_limit
+};
+
+}  // namespace cloudfall::plugins

@@ -1,0 +1,63 @@
+#include "random_sphere_ic.hpp"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include <cloudfall/units.hpp>
+
+#include "portable_uniform.hpp"
+#include "solid_body.hpp"
+
+namespace cloudfall::plugins {
+
+ParamSpec RandomSphereIC::describe() {
+  ParamSpec s("random_sphere", "uniform sphere of randomly placed equal-mass particles (ML91 eq. 8.1)");
+  declare_common_ic_params(s, 6912);
+  s.optional<double>("radius", 1.0, "radius R of the sphere").unit("code").min_exclusive(0.0);
+  s.optional<double>("mass", 1.0, "total mass, shared equally by the particles").unit("code").min_exclusive(0.0);
+  return s;
+}
+
+RandomSphereIC::RandomSphereIC(const Params& p, const RunContext&)
+    : params_(p),
+      radius_(p.get<double>("radius")),
+      mass_(p.get<double>("mass")),
+      temperature_(p.get<double>("temperature")) {}
+
+std::vector<Vec3> RandomSphereIC::positions(std::size_t n, std::uint64_t seed, double radius) {
+  std::mt19937_64 gen(seed);
+  std::vector<Vec3> pts;
+  pts.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q1 = ic::uniform_open01(gen);
+    const double q2 = ic::uniform_open01(gen);
+    const double q3 = ic::uniform_open01(gen);
+    const double r = radius * std::cbrt(q1);  // eq. 8.1: r = R q1^(1/3)
+    const double cos_theta = 2.0 * q2 - 1.0;  //           cos θ = 2 q2 − 1
+    const double phi = 2.0 * constants::pi * q3;  //       φ = 2π q3
+    const double sin_theta = std::sqrt(1.0 - cos_theta * cos_theta);
+    pts.emplace_back(r * sin_theta * std::cos(phi), r * sin_theta * std::sin(phi), r * cos_theta);
+  }
+  return pts;
+}
+
+void RandomSphereIC::generate(ParticleBuilder& builder, const State& state) {
+  const auto n = static_cast<std::size_t>(params_.get<long long>("particles"));
+  const auto seed = static_cast<std::uint64_t>(params_.get<long long>("seed"));
+  std::vector<Vec3> pts = positions(n, seed, radius_);
+  // Centre of mass to the origin (a shift of order R/sqrt(N)); the rotation is then about the centre of
+  // mass, so the total momentum Ω ẑ × Σ m r is zero too and no mean velocity needs removing.
+  ic::shift_to_centre_of_mass(pts);
+  const double omega = rotation_omega(params_, state, radius_);
+  const double m = mass_ / static_cast<double>(n);
+  builder.reserve(builder.count() + n);
+  for (const Vec3& r : pts) builder.add(r, ic::solid_body_velocity(r, omega), m, temperature_);
+  if (state.log) {
+    std::ostringstream msg;
+    msg << "random_sphere: " << n << " particles, seed " << seed << ", particle mass " << m << ", omega " << omega;
+    state.log->info(msg.str());
+  }
+}
+
+}  // namespace cloudfall::plugins

@@ -1,0 +1,28 @@
+// The body-centred-cubic lattice (cube corners plus cube centres) cut to a ball (ML91 §8; physics.md §5).
+#pragma once
+
+#include <cloudfall/params.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace cloudfall::sphere_ic {
+
+struct BccBall {
+  std::vector<Vec3> points;  // code units, before any centre-of-mass shift
+  double spacing = 0;        // cube edge a
+};
+
+// The lattice is {(i, j, k) + s (½, ½, ½) + offset : s = 0, 1} × a, offset in units of a.
+//
+// Given a target count: the lattice points sorted by distance from the origin form shells (points at the
+// same distance, e.g. the 8 body centres at √3/2 a); a cut can only fall between shells, so the attainable
+// counts are the shell boundaries. The count chosen is the attainable one nearest `target`, and the spacing
+// puts the ball's surface halfway (in radius) between the last shell kept and the first one left out, so
+// that rounding cannot move a point across it.
+BccBall bcc_ball_with_count(std::size_t target, double radius, const Vec3& offset);
+
+// Given the spacing: every lattice point within `radius` (a shell within 1e-12 of the surface is kept).
+BccBall bcc_ball_with_spacing(double spacing, double radius, const Vec3& offset);
+
+}  // namespace cloudfall::sphere_ic

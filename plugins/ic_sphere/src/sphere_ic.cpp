@@ -1,0 +1,59 @@
+#include "sphere_ic.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "bcc_ball.hpp"
+#include "solid_body.hpp"
+
+namespace cloudfall::plugins {
+
+ParamSpec SphereIC::describe() {
+  ParamSpec s("sphere", "uniform sphere on a body-centred-cubic lattice cut at radius R (ML91 sec. 8)");
+  declare_common_ic_params(s, 12912);
+  s.optional<double>("radius", 1.0, "radius R of the sphere").unit("code").min_exclusive(0.0);
+  s.optional<double>("mass", 1.0, "total mass, shared equally by the particles").unit("code").min_exclusive(0.0);
+  s.optional_unset<double>("spacing", "lattice cube edge a; if given, `particles` is not used").unit("code")
+      .min_exclusive(0.0);
+  s.optional<Vec3>("lattice_offset", Vec3(0, 0, 0),
+                   "lattice shift in units of the spacing, each component in [0, 1); (0,0,0) puts a lattice point "
+                   "at the centre; (0.375, 0.25, 0) reproduces the paper's 12,912 (README)");
+  return s;
+}
+
+SphereIC::SphereIC(const Params& p, const RunContext&)
+    : params_(p),
+      radius_(p.get<double>("radius")),
+      mass_(p.get<double>("mass")),
+      temperature_(p.get<double>("temperature")),
+      offset_(p.get<Vec3>("lattice_offset")) {
+  if (p.given("spacing") && p.given("particles"))
+    p.error("spacing", "give either spacing or particles, not both");
+  for (int d = 0; d < 3; ++d)
+    if (!(offset_[d] >= 0.0 && offset_[d] < 1.0)) p.error("lattice_offset", "each component must be in [0, 1)");
+  if (p.has("spacing") && p.get<double>("spacing") > radius_)
+    p.error("spacing", "is larger than the radius: the ball would hold at most a few particles");
+}
+
+void SphereIC::generate(ParticleBuilder& builder, const State& state) {
+  const std::size_t requested = static_cast<std::size_t>(params_.get<long long>("particles"));
+  sphere_ic::BccBall ball = params_.has("spacing")
+                                ? sphere_ic::bcc_ball_with_spacing(params_.get<double>("spacing"), radius_, offset_)
+                                : sphere_ic::bcc_ball_with_count(requested, radius_, offset_);
+  if (ball.points.empty()) params_.error("spacing", "no lattice point lies within the radius");
+  ic::shift_to_centre_of_mass(ball.points);
+  const double omega = rotation_omega(params_, state, radius_);
+  const double m = mass_ / static_cast<double>(ball.points.size());
+  builder.reserve(builder.count() + ball.points.size());
+  for (const Vec3& r : ball.points) builder.add(r, ic::solid_body_velocity(r, omega), m, temperature_);
+  if (state.log) {
+    std::ostringstream msg;
+    msg << "sphere: bcc lattice of spacing " << ball.spacing << " (code length) cut at radius " << radius_ << ": "
+        << ball.points.size() << " particles";
+    if (!params_.has("spacing")) msg << " (requested " << requested << ")";
+    msg << ", particle mass " << m << ", omega " << omega;
+    state.log->info(msg.str());
+  }
+}
+
+}  // namespace cloudfall::plugins

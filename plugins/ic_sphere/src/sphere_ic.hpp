@@ -1,0 +1,21 @@
+// `sphere`: the paper's smooth cloud, a body-centred-cubic lattice cut to a ball (ML91 §8, §10.3).
+#pragma once
+
+#include <cloudfall/params.hpp>
+#include <cloudfall/roles/initial_conditions.hpp>
+
+namespace cloudfall::plugins {
+
+class SphereIC final : public InitialConditions {
+ public:
+  static ParamSpec describe();
+  SphereIC(const Params& params, const RunContext& context);
+  void generate(ParticleBuilder& builder, const State& state) override;
+
+ private:
+  Params params_;
+  double radius_, mass_, temperature_;
+  Vec3 offset_;
+};
+
+}  // namespace cloudfall::plugins

@@ -1,0 +1,140 @@
+// Tests of the bcc-lattice sphere: count, mass, centre of mass, radial profile, rotation, errors.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sphere_ic.hpp"
+#include "test_params.hpp"
+
+using namespace cloudfall;
+using cloudfall::plugins::SphereIC;
+
+namespace {
+
+struct CapturingLog final : Log {
+  std::vector<std::string> lines;
+  void info(const std::string& m) override { lines.push_back(m); }
+  void warn(const std::string& m) override { lines.push_back("warning: " + m); }
+};
+
+struct Generated {
+  State state;
+  CapturingLog log;
+};
+
+void generate(Generated& g, std::initializer_list<std::pair<std::string, ParamValue>> given) {
+  g.state.units = UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
+  g.state.log = &g.log;
+  SphereIC ic(testing::resolve_params(SphereIC::describe(), given), RunContext{});
+  ParticleBuilder b(g.state.particles);
+  ic.generate(b, g.state);
+}
+
+double radius_of(const Particles& p, std::size_t i) { return std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]); }
+
+}  // namespace
+
+TEST_CASE("sphere: the paper's request gives the nearest attainable count and reports it", "[ic_sphere]") {
+  Generated g;
+  generate(g, {});
+  // With a lattice point at the centre the shells around N = 12912 end at 12891 and 12939 (README).
+  CHECK(g.state.particles.size() == 12891);
+  REQUIRE(!g.log.lines.empty());
+  CHECK(g.log.lines.back().find("12891 particles (requested 12912)") != std::string::npos);
+}
+
+TEST_CASE("sphere: the offset lattice reproduces the paper's 12912 exactly", "[ic_sphere]") {
+  Generated g;
+  generate(g, {{"lattice_offset", Vec3(0.375, 0.25, 0.0)}});
+  CHECK(g.state.particles.size() == 12912);
+}
+
+TEST_CASE("sphere: count close to the request - mass 1 - centre of mass at the origin", "[ic_sphere]") {
+  for (long long n : {500LL, 4000LL, 12912LL, 30000LL}) {
+    for (const Vec3& off : {Vec3(0, 0, 0), Vec3(0.375, 0.25, 0.0), Vec3(0.1, 0.2, 0.3)}) {
+      Generated g;
+      generate(g, {{"particles", n}, {"lattice_offset", off}});
+      const Particles& p = g.state.particles;
+      INFO("requested " << n << ", offset " << off.transpose() << ", got " << p.size());
+      // The count is the nearest shell boundary. An orbit of the cubic group holds up to 48 points and
+      // several orbits can share a radius (i² + j² + k² with many representations), so the gaps grow
+      // slowly with N: measured up to 61 at N = 30000. Half a percent plus 48 bounds them here.
+      CHECK(std::abs(static_cast<double>(p.size()) - n) <= 48 + 0.005 * n);
+      double mass = 0;
+      Vec3 com = Vec3::Zero();
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        mass += p.m[i];
+        com += p.m[i] * Vec3(p.x[i], p.y[i], p.z[i]);
+      }
+      // Naive summation of N equal terms: error below N ulp.
+      CHECK(std::abs(mass - 1.0) < 2.3e-16 * p.size());
+      CHECK(com.norm() < 1e-14);
+      CHECK(std::equal(p.m.begin() + 1, p.m.end(), p.m.begin()));  // equal masses
+    }
+  }
+}
+
+TEST_CASE("sphere: radial mass profile M(<r) = r^3 to lattice discreteness", "[ic_sphere]") {
+  Generated g;
+  generate(g, {});
+  const Particles& p = g.state.particles;
+  std::vector<double> r(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) r[i] = radius_of(p, i);
+  std::sort(r.begin(), r.end());
+  CHECK(r.back() <= 1.0);
+  const double a = std::cbrt(2.0 * 4.0 * constants::pi / 3.0 / p.size());  // the lattice spacing
+  CHECK(r.back() > 1.0 - a);
+  // M(<r) counts whole shells, so it steps by up to 48/N around the continuum r³; the lattice-point count
+  // of a ball deviates from its volume by a surface term of order (area × a/4) × density, i.e.
+  // |ΔM| ≲ 3 r² (a/4) / R³ (Gauss circle problem; it is much smaller on average). a = 0.087 here.
+  double worst = 0;
+  for (double x = 0.1; x <= 1.0 + 1e-12; x += 0.05) {
+    const double m = static_cast<double>(std::lower_bound(r.begin(), r.end(), x) - r.begin()) / p.size();
+    const double bound = 3.0 * x * x * a / 4.0 + 48.0 / p.size();
+    INFO("r = " << x << ": M(<r) = " << m << " against " << x * x * x);
+    CHECK(std::abs(m - x * x * x) < bound);
+    worst = std::max(worst, std::abs(m - x * x * x) / bound);
+  }
+  INFO("worst |M - r^3| / bound = " << worst);
+  CHECK(worst < 1.0);
+}
+
+TEST_CASE("sphere: solid-body rotation from omega or v_equator", "[ic_sphere]") {
+  Generated g;
+  generate(g, {{"particles", 2000LL}, {"omega", 0.5}});
+  const Particles& p = g.state.particles;
+  for (std::size_t i = 0; i < p.size(); i += 37) {
+    CHECK(p.vx[i] == Approx(-0.5 * p.y[i]).margin(1e-15));
+    CHECK(p.vy[i] == Approx(0.5 * p.x[i]).margin(1e-15));
+    CHECK(p.vz[i] == 0.0);
+  }
+  Generated ge;
+  generate(ge, {{"particles", 2000LL}, {"v_equator", 2.2}});
+  // Ω = v_e / R in code units: 2.2 km/s over (G M/R)^½ = 1.86 km/s for M = 1e4 Msun, R = 12.6 pc.
+  const double omega = 2.2 * constants::km / ge.state.units.velocity_cm_s;
+  CHECK(omega == Approx(1.18).epsilon(0.01));
+  CHECK(ge.state.particles.vy[5] == Approx(omega * ge.state.particles.x[5]).margin(1e-15));
+  CHECK(ge.state.particles.T[5] == 10.0);
+}
+
+TEST_CASE("sphere: given spacing - bad combinations are configuration errors", "[ic_sphere]") {
+  Generated g;
+  generate(g, {{"spacing", 0.25}});
+  // The lattice points within 4 lattice units of a lattice point (counted independently).
+  std::size_t expect = 0;
+  for (int s = 0; s < 2; ++s)
+    for (int i = -5; i <= 5; ++i)
+      for (int j = -5; j <= 5; ++j)
+        for (int k = -5; k <= 5; ++k) {
+          const double x = i + 0.5 * s, y = j + 0.5 * s, z = k + 0.5 * s;
+          expect += x * x + y * y + z * z <= 16.0;
+        }
+  CHECK(g.state.particles.size() == expect);
+  Generated bad;
+  CHECK_THROWS_AS(generate(bad, {{"spacing", 0.25}, {"particles", 100LL}}), ConfigError);
+  CHECK_THROWS_AS(generate(bad, {{"lattice_offset", Vec3(0, 1.0, 0)}}), ConfigError);
+  CHECK_THROWS_AS(generate(bad, {{"omega", 1.0}, {"v_equator", 1.0}}), ConfigError);
+}
