@@ -163,7 +163,7 @@ TEST_CASE("malformed YAML gives the line and column", "[config]") {
   CHECK_THROWS_WITH(ConfigDocument::from_string("- 1\n- 2\n", "list.yaml"), Catch::Contains("must be a mapping"));
 }
 
-TEST_CASE("--set overrides any key and is named as the origin of its errors", "[config]") {
+TEST_CASE("command-line overrides (--set) change any key and are named as the origin of their errors", "[config]") {
   RunConfig c = resolve(kGood, {parse_override("initial_conditions.temperature=65 K"),
                                 parse_override("run.max_steps=0"), parse_override("gravity.plugin=none")});
   CHECK(c.find(Role::InitialConditions)->params.get<double>("temperature") == 65.0);
