@@ -43,6 +43,9 @@ function(cloudfall_add_test name)
   if(CFT_LABELS)
     set(_labels ${CFT_LABELS})
   endif()
-  catch_discover_tests(${name} WORKING_DIRECTORY "${PROJECT_BINARY_DIR}" PROPERTIES LABELS "${_labels}"
+  # Test names are prefixed with the executable's name so that two plugins' tests never collide;
+  # passive OpenMP waiting keeps concurrent test processes from spinning against each other.
+  catch_discover_tests(${name} WORKING_DIRECTORY "${PROJECT_BINARY_DIR}" TEST_PREFIX "${name}: "
+    PROPERTIES LABELS "${_labels}" ENVIRONMENT "OMP_WAIT_POLICY=passive"
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -287,16 +287,18 @@ struct Resolver {
   }
 
   bool check_range(const ParamDef& d, const ParamValue& v, std::string* err) {
+    auto show = [&](double x) {
+      return d.type == ParamType::Integer ? std::to_string(static_cast<long long>(x)) : format_value(ParamValue(x));
+    };
     auto check = [&](double x) {
       if (std::isnan(x)) { *err = "NaN is not allowed; expected " + d.allowed(); return false; }
       if (d.min && (d.min_exclusive ? x <= *d.min : x < *d.min)) {
-        *err = format_value(ParamValue(x)) + " is " + (d.min_exclusive ? "not above" : "below") + " the minimum " +
-               format_value(ParamValue(*d.min)) + "; expected " + d.allowed();
+        *err = show(x) + " is " + (d.min_exclusive ? "not above" : "below") + " the minimum " + show(*d.min) +
+               "; expected " + d.allowed();
         return false;
       }
       if (d.max && x > *d.max) {
-        *err = format_value(ParamValue(x)) + " is above the maximum " + format_value(ParamValue(*d.max)) +
-               "; expected " + d.allowed();
+        *err = show(x) + " is above the maximum " + show(*d.max) + "; expected " + d.allowed();
         return false;
       }
       return true;

@@ -59,6 +59,9 @@ std::string SourceLocation::str() const {
 
 std::string ParamDef::allowed() const {
   std::string s;
+  auto bound = [&](double v) {
+    return type == ParamType::Integer ? std::to_string(static_cast<long long>(v)) : format_real(v);
+  };
   switch (type) {
     case ParamType::Bool: s = "true or false"; break;
     case ParamType::Integer: s = "an integer"; break;
@@ -73,12 +76,12 @@ std::string ParamDef::allowed() const {
     for (std::size_t k = 0; k < choices.size(); ++k) s += (k ? ", " : "") + choices[k];
   }
   if (min && max) {
-    s += " in [" + format_real(*min) + ", " + format_real(*max) + "]";
+    s += " in [" + bound(*min) + ", " + bound(*max) + "]";
     if (min_exclusive) s.replace(s.find(" in [") + 4, 1, "(");
   } else if (min) {
-    s += (min_exclusive ? " > " : " >= ") + format_real(*min);
+    s += (min_exclusive ? " > " : " >= ") + bound(*min);
   } else if (max) {
-    s += " <= " + format_real(*max);
+    s += " <= " + bound(*max);
   }
   if (!unit.empty() && unit != "1") s += " (" + unit + ")";
   return s;

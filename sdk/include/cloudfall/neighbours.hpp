@@ -25,6 +25,24 @@
 
 namespace cloudfall {
 
+// The neighbours of one query point, structure of arrays: sorted index j, separation r - r_j and
+// its square. One per thread, reused from query to query (it grows, it is never freed per query).
+struct NeighbourBuffer {
+  std::vector<std::uint32_t> j;
+  std::vector<double> dx, dy, dz, r2;
+  std::size_t count = 0;
+  void ensure(std::size_t n) {
+    if (j.size() < n) {
+      const std::size_t c = n + n / 2 + 64;
+      j.resize(c);
+      dx.resize(c);
+      dy.resize(c);
+      dz.resize(c);
+      r2.resize(c);
+    }
+  }
+};
+
 class CLOUDFALL_API CellList {
  public:
   using index_t = std::uint32_t;
@@ -83,6 +101,14 @@ class CLOUDFALL_API CellList {
   template <class F>
   void for_each_neighbour(std::size_t k, double radius, F&& f) const {
     for_each_neighbour(xs_[k], ys_[k], zs_[k], radius, f);
+  }
+
+  // Fills `out` with every sorted point within `radius` of (px, py, pz) (minimum image), in the
+  // same fixed order as for_each_neighbour. Branch-free compaction: the fastest way to run a pair
+  // loop is over this buffer.
+  void collect(double px, double py, double pz, double radius, NeighbourBuffer& out) const;
+  void collect(std::size_t k, double radius, NeighbourBuffer& out) const {
+    collect(xs_[k], ys_[k], zs_[k], radius, out);
   }
 
   // Minimum-image separation on axis d (for callers outside the range loop).
@@ -151,27 +177,51 @@ void CellList::for_each_range(double px, double py, double pz, double radius, F&
       hi = c[d] + k[d] > ncell_[d] - 1 ? ncell_[d] - 1 : c[d] + k[d];
     }
   };
-  int zlo, zhi, ylo, yhi, xlo, xhi;
+  int zlo, zhi, ylo, yhi, xlo0, xhi0;
   axis_bounds(2, zlo, zhi);
   axis_bounds(1, ylo, yhi);
-  axis_bounds(0, xlo, xhi);
+  axis_bounds(0, xlo0, xhi0);
   const std::size_t nx = static_cast<std::size_t>(ncell_[0]);
   const std::size_t ny = static_cast<std::size_t>(ncell_[1]);
+  // Rows are trimmed to the sphere: a row of cells at (y, z) distance g from the point can only
+  // hold neighbours with |x - px| < (radius^2 - g^2)^(1/2). The gap is taken a little small and
+  // the half-width a little large, so that rounding never drops a neighbour.
+  const double r2 = radius * radius;
+  auto gap = [&](int d, int i) {  // distance from p to cell i (unwrapped) on axis d; 0 inside
+    if (d >= dims_ || full[d]) return 0.0;
+    const double a = lo_[d] + i * width_[d], b = a + width_[d];
+    const double g = p[d] < a ? a - p[d] : (p[d] > b ? p[d] - b : 0.0);
+    return g * (1.0 - 1e-12);
+  };
   Range r;
   r.wrap[0] = full[0];
   r.wrap[1] = full[1];
   r.wrap[2] = full[2];
   for (int iz = zlo; iz <= zhi; ++iz) {
+    const double gz = gap(2, iz);
+    if (gz * gz >= r2) continue;
     int cz = iz;
     r.shift[2] = 0;
     if (cz < 0) { cz += ncell_[2]; r.shift[2] = -length_[2]; }
     else if (cz >= ncell_[2]) { cz -= ncell_[2]; r.shift[2] = length_[2]; }
     for (int iy = ylo; iy <= yhi; ++iy) {
+      const double gy = gap(1, iy);
+      const double g2 = gy * gy + gz * gz;
+      if (g2 >= r2) continue;
       int cy = iy;
       r.shift[1] = 0;
       if (cy < 0) { cy += ncell_[1]; r.shift[1] = -length_[1]; }
       else if (cy >= ncell_[1]) { cy -= ncell_[1]; r.shift[1] = length_[1]; }
       const std::size_t row = (static_cast<std::size_t>(cz) * ny + static_cast<std::size_t>(cy)) * nx;
+      int xlo = xlo0, xhi = xhi0;
+      if (!full[0]) {
+        const double half = std::sqrt(r2 - g2) * (1.0 + 1e-12);
+        const double a = std::floor((p[0] - half - lo_[0]) / width_[0]);
+        const double b = std::floor((p[0] + half - lo_[0]) / width_[0]);
+        if (a > xlo) xlo = static_cast<int>(a);  // compared as doubles first: no int overflow
+        if (b < xhi) xhi = static_cast<int>(b);
+        if (xlo > xhi) continue;
+      }
       // The x window [xlo, xhi] in up to three contiguous pieces: below 0, inside, above nx-1.
       if (xlo < 0) {
         r.begin = cell_start_[row + nx + static_cast<std::size_t>(xlo)];
@@ -182,10 +232,12 @@ void CellList::for_each_range(double px, double py, double pz, double radius, F&
       {
         const int a = xlo < 0 ? 0 : xlo;
         const int b = xhi > ncell_[0] - 1 ? ncell_[0] - 1 : xhi;
-        r.begin = cell_start_[row + static_cast<std::size_t>(a)];
-        r.end = cell_start_[row + static_cast<std::size_t>(b) + 1];
-        r.shift[0] = 0;
-        if (r.end > r.begin) f(static_cast<const Range&>(r));
+        if (b >= a) {
+          r.begin = cell_start_[row + static_cast<std::size_t>(a)];
+          r.end = cell_start_[row + static_cast<std::size_t>(b) + 1];
+          r.shift[0] = 0;
+          if (r.end > r.begin) f(static_cast<const Range&>(r));
+        }
       }
       if (xhi > ncell_[0] - 1) {
         r.begin = cell_start_[row];
@@ -208,10 +260,11 @@ void CellList::for_each_neighbour(double px, double py, double pz, double radius
   const double* Z = zs_.data();
   for_each_range(qx, qy, qz, radius, [&](const Range& r) {
     const bool wrap = r.wrap[0] || r.wrap[1] || r.wrap[2];
+    const double sx = qx - r.shift[0], sy = qy - r.shift[1], sz = qz - r.shift[2];
     for (index_t j = r.begin; j < r.end; ++j) {
-      double dx = qx - (X[j] + r.shift[0]);
-      double dy = qy - (Y[j] + r.shift[1]);
-      double dz = qz - (Z[j] + r.shift[2]);
+      double dx = sx - X[j];
+      double dy = sy - Y[j];
+      double dz = sz - Z[j];
       if (wrap) {
         if (r.wrap[0]) dx -= length_[0] * std::nearbyint(dx / length_[0]);
         if (r.wrap[1]) dy -= length_[1] * std::nearbyint(dy / length_[1]);
@@ -221,6 +274,50 @@ void CellList::for_each_neighbour(double px, double py, double pz, double radius
       if (r2 < r2max) f(j, dx, dy, dz, r2);
     }
   });
+}
+
+inline void CellList::collect(double px, double py, double pz, double radius, NeighbourBuffer& out) const {
+  const double qx = wrap_position(0, px);
+  const double qy = dims_ > 1 ? wrap_position(1, py) : 0.0;
+  const double qz = dims_ > 2 ? wrap_position(2, pz) : 0.0;
+  const double r2max = radius * radius;
+  const double* X = xs_.data();
+  const double* Y = ys_.data();
+  const double* Z = zs_.data();
+  std::size_t n = 0;
+  for_each_range(qx, qy, qz, radius, [&](const Range& r) {
+    out.ensure(n + (r.end - r.begin));
+    std::uint32_t* J = out.j.data();
+    double *DX = out.dx.data(), *DY = out.dy.data(), *DZ = out.dz.data(), *R2 = out.r2.data();
+    const double sx = qx - r.shift[0], sy = qy - r.shift[1], sz = qz - r.shift[2];
+    if (!(r.wrap[0] || r.wrap[1] || r.wrap[2])) {
+      for (index_t j = r.begin; j < r.end; ++j) {
+        const double dx = sx - X[j], dy = sy - Y[j], dz = sz - Z[j];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        J[n] = j;
+        DX[n] = dx;
+        DY[n] = dy;
+        DZ[n] = dz;
+        R2[n] = d2;
+        n += d2 < r2max;
+      }
+    } else {
+      for (index_t j = r.begin; j < r.end; ++j) {
+        double dx = sx - X[j], dy = sy - Y[j], dz = sz - Z[j];
+        if (r.wrap[0]) dx -= length_[0] * std::nearbyint(dx / length_[0]);
+        if (r.wrap[1]) dy -= length_[1] * std::nearbyint(dy / length_[1]);
+        if (r.wrap[2]) dz -= length_[2] * std::nearbyint(dz / length_[2]);
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        J[n] = j;
+        DX[n] = dx;
+        DY[n] = dy;
+        DZ[n] = dz;
+        R2[n] = d2;
+        n += d2 < r2max;
+      }
+    }
+  });
+  out.count = n;
 }
 
 inline double CellList::wrap_position(int d, double v) const {

@@ -1,0 +1,122 @@
+// Benchmark of MultigridGravity: time per solve, work in fine sweeps, accuracy, speed-up over direct
+// summation, and the cost's scaling with the cell count. Run with OMP_NUM_THREADS set; timings are the
+// minimum of a few repetitions.  Usage: bench_multigrid [--quick]
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "../src/multigrid_gravity.hpp"
+#include "../tests/test_helpers.hpp"
+
+using namespace cloudfall::mg;
+using namespace mgtest;
+
+namespace {
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+struct Run {
+  SolveStats st;
+  double t;
+  Field f;
+};
+
+Run solve(const Particles& p, const Settings& s, int reps) {
+  MultigridGravity g(s);
+  Run r{SolveStats(), 1e30, Field(p.size())};
+  for (int k = 0; k < reps; ++k) {
+    const double t0 = now();
+    r.st = g.compute(p.size(), p.x.data(), p.y.data(), p.z.data(), p.m.data(), nullptr, 1.0, r.f.ax.data(),
+                     r.f.ay.data(), r.f.az.data(), r.f.phi.data());
+    r.t = std::min(r.t, now() - t0);
+  }
+  return r;
+}
+
+void line(const char* label, const Run& r) {
+  const SolveStats& s = r.st;
+  std::printf("%-34s %4dx%4dx%4d %9lld cells  coarse %3d^3  cyc %d+%d  work %5.1f  t %.4f s  "
+              "[setup %.3f coarse %.3f fine %.3f forces %.3f]\n",
+              label, s.nx, s.ny, s.nz, s.fine_cells, s.coarse_n, s.coarse_cycles, s.fine_cycles, s.work_fine_sweeps, r.t,
+              s.t_setup, s.t_coarse, s.t_fine, s.t_forces);
+}
+
+double rel(const Field& a, const Field& b, std::size_t i) {
+  const double dx = a.ax[i] - b.ax[i], dy = a.ay[i] - b.ay[i], dz = a.az[i] - b.az[i];
+  return std::sqrt(dx * dx + dy * dy + dz * dz) / std::sqrt(b.ax[i] * b.ax[i] + b.ay[i] * b.ay[i] + b.az[i] * b.az[i]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  std::printf("threads: %d\n", omp_get_max_threads());
+  const int reps = getenv("REPS") ? atoi(getenv("REPS")) : 3;
+
+  // --- N = 32k, default 80,000-cell budget, against direct summation -------------------------------------
+  {
+    const Particles p = bcc_sphere(32000, 1.0, 1.0);
+    const Run r = solve(p, Settings(), reps);
+    line("bcc sphere N=32k, 80k cells", r);
+    const double t0 = now();
+    const Field d = direct(p, 1.0, 0.0);
+    const double td = now() - t0;
+    std::vector<double> e;
+    for (std::size_t i = 0; i < p.size(); ++i) e.push_back(rel(r.f, d, i));
+    const ErrStats s = stats(e);
+    std::printf("  direct summation %.3f s: speed-up %.0fx; grid vs direct median %.2e p99 %.2e\n", td, td / r.t,
+                s.median, s.p99);
+  }
+  {
+    const double a = 0.2, rt = 0.6;
+    const Particles p = quiet_plummer(32000, a, rt, 1.0);
+    const Run r = solve(p, Settings(), reps);
+    line("quiet Plummer N=32k, 80k cells", r);
+    std::vector<double> e;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double rr = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
+      if (rr < 1e-9 || rr > 0.9 * rt) continue;
+      const double gr = plummer_gr(rr, a, 1.0, 1.0);
+      Field an(1);
+      const double gx = gr * p.x[i] / rr, gy = gr * p.y[i] / rr, gz = gr * p.z[i] / rr;
+      const double dx = r.f.ax[i] - gx, dy = r.f.ay[i] - gy, dz = r.f.az[i] - gz;
+      e.push_back(std::sqrt(dx * dx + dy * dy + dz * dz) / std::abs(gr));
+    }
+    const ErrStats s = stats(e);
+    std::printf("  vs analytic (r < 0.9 rt): median %.2e p99 %.2e\n", s.median, s.p99);
+  }
+  {
+    const Particles p = quiet_maclaurin(32000, 1.0, 1.0);
+    line("Maclaurin disk N=32k, 80k cells", solve(p, Settings(), reps));
+  }
+
+  // --- cost against the cell count at fixed N ------------------------------------------------------------
+  {
+    const Particles p = random_sphere(32000, 1.0, 1.0, 5);
+    std::printf("scaling with the cell budget (random sphere N=32k):\n");
+    for (long long b : {80000LL, 160000LL, 320000LL, 640000LL, 1280000LL}) {
+      if (quick && b > 320000) break;
+      Settings s;
+      s.cell_budget = b;
+      const Run r = solve(p, s, reps);
+      char lab[64];
+      std::snprintf(lab, sizeof lab, "  budget %lld", b);
+      line(lab, r);
+      std::printf("    %.1f ns per fine cell\n", 1e9 * r.t / static_cast<double>(r.st.fine_cells));
+    }
+  }
+
+  // --- N = 1M, ~1M cells -----------------------------------------------------------------------------
+  if (!quick) {
+    const Particles p = random_sphere(1000000, 1.0, 1.0, 9);
+    Settings s;
+    s.cell_budget = 1000000;
+    line("random sphere N=1M, 1M cells", solve(p, s, 2));
+    const Particles q = quiet_maclaurin(1000000, 1.0, 1.0);
+    line("Maclaurin disk N=1M, 1M cells", solve(q, s, 2));
+  }
+  return 0;
+}

@@ -1,0 +1,193 @@
+#include "multigrid_plugin.hpp"
+
+#include <cloudfall/errors.hpp>
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace cloudfall::plugins {
+
+namespace {
+
+mg::Settings::Sizing sizing_of(const std::string& s) {
+  if (s == "cell_width_over_h") return mg::Settings::Sizing::cell_width_over_h;
+  if (s == "cells_across") return mg::Settings::Sizing::cells_across;
+  if (s == "cell_width") return mg::Settings::Sizing::cell_width;
+  return mg::Settings::Sizing::cell_budget;
+}
+
+std::string fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+}  // namespace
+
+ParamSpec MultigridGravityModule::describe() {
+  const mg::Settings d;
+  ParamSpec s("multigrid",
+              "self-gravity by multigrid on a snug fine grid with a coarse cubical box for its boundary (ML91 sec. 6), "
+              "fourth-order Mehrstellen scheme");
+  s.optional<std::string>("sizing", "cells",
+                          "how the fine cell width H is chosen: cells (a cell budget, ML91's ~80,000), cell_width_over_h "
+                          "(H = factor x median h), cells_across (cells along the longest axis), cell_width (H given)")
+      .choices({"cells", "cell_width_over_h", "cells_across", "cell_width"});
+  s.optional<long long>("cells", d.cell_budget, "fine-grid cell budget with sizing: cells (ML91: ~80,000)")
+      .min(512)
+      .max(1.0e9);
+  s.optional<double>("cell_width_over_h", d.cell_width_over_h,
+                     "H / median h with sizing: cell_width_over_h (ML91: H may go up to 2h)")
+      .min_exclusive(0.0)
+      .max(100.0);
+  s.optional<long long>("cells_across", d.cells_across,
+                        "fine cells along the longest axis, margins included, with sizing: cells_across")
+      .min(16)
+      .max(4096);
+  s.optional<double>("cell_width", 0.05, "fine cell width H with sizing: cell_width").unit("code").min_exclusive(0.0);
+  s.optional<long long>("levels", d.levels, "number of multigrid grids, each with twice the cell width of the next finer (ML91: 4)")
+      .range(4, 12);
+  s.optional<long long>("min_vertices", d.min_vertices, "minimum vertex count of the fine grid on any axis (ML91: 17)")
+      .range(5, 1025);
+  s.optional<long long>("margin_cells", d.margin_cells,
+                        "fine cells between the matter and each face of the fine box (>= 5 with deconvolve 2, >= 4 otherwise)")
+      .range(4, 64);
+  s.optional<long long>("multipole_order", d.multipole_order,
+                        "highest multipole order l of the coarse cube's surface potential (2 = quadrupole)")
+      .range(2, 40);
+  s.optional<std::string>("multipole_source", "grid",
+                          "moments from the coarse grid's vertex masses (grid: cost independent of N) or from the particles")
+      .choices({"grid", "particles"});
+  s.optional<double>("coarse_box_ratio", d.coarse_box_ratio,
+                     "the coarse cube's half-side is at least this times the matter's radius about the centre of mass")
+      .range(1.0, 10.0);
+  s.optional<bool>("cubic_fine_box", d.cubic_fine_box,
+                   "make the fine box a cube as well (the pre-1991 scheme, for comparison); false: snug rectangular box");
+  s.optional<double>("tolerance", d.tolerance,
+                     "stop when the largest change of phi in a cycle is below tolerance x 4 pi G rho_max H^2 (ML91: 1e-5)")
+      .min_exclusive(0.0)
+      .max(1.0);
+  s.optional<long long>("max_cycles", d.max_cycles, "most multigrid cycles per grid and solve").range(1, 1000);
+  s.optional<std::string>("cycle", "V", "multigrid cycle: V or W").choices({"V", "W"});
+  s.optional<long long>("pre_sweeps", d.pre_sweeps, "coloured Gauss-Seidel sweeps before each coarse-grid correction")
+      .range(0, 10);
+  s.optional<long long>("post_sweeps", d.post_sweeps, "coloured Gauss-Seidel sweeps after each coarse-grid correction")
+      .range(0, 10);
+  s.optional<long long>("deconvolve", d.deconvolve,
+                        "B-spline deconvolution filter on rho and phi: 0 none (ML91 as printed), 1 three-point, 2 five-point "
+                        "(cancels the kernel's O(H^2) smoothing and its l=4 anisotropy)")
+      .range(0, 2);
+  s.optional<bool>("subtract_self_potential", d.subtract_self_potential,
+                   "remove each particle's own smoothed grid potential (-G m K/H, K = 1.64...1.99) from phi, so that "
+                   "phi is the potential of the other particles, as with direct summation");
+  s.optional<double>("outlier_factor", d.outlier_factor,
+                     "particles farther than this x r90 from the median centre are coupled by direct summation, off the grid")
+      .min_exclusive(1.0);
+  s.optional<long long>("max_outliers", d.max_outliers, "most particles treated as outliers (0: none; more: all on the grid)")
+      .range(0, 100000);
+  s.optional<long long>("max_cells", d.max_cells, "refuse a fine grid of more cells than this (a run-away particle guard)")
+      .min(4096)
+      .max(4.0e9);
+  return s;
+}
+
+mg::Settings MultigridGravityModule::settings_from(const Params& p) {
+  mg::Settings s;
+  const std::string sizing = p.get<std::string>("sizing");
+  s.sizing = sizing_of(sizing);
+  s.cell_budget = p.get<long long>("cells");
+  s.cell_width_over_h = p.get<double>("cell_width_over_h");
+  s.cells_across = p.get<int>("cells_across");
+  s.cell_width = p.get<double>("cell_width");
+  s.levels = p.get<int>("levels");
+  s.min_vertices = p.get<int>("min_vertices");
+  s.margin_cells = p.get<int>("margin_cells");
+  s.multipole_order = p.get<int>("multipole_order");
+  s.multipole_from_particles = p.get<std::string>("multipole_source") == "particles";
+  s.coarse_box_ratio = p.get<double>("coarse_box_ratio");
+  s.cubic_fine_box = p.get<bool>("cubic_fine_box");
+  s.tolerance = p.get<double>("tolerance");
+  s.max_cycles = p.get<int>("max_cycles");
+  s.gamma = p.get<std::string>("cycle") == "W" ? 2 : 1;
+  s.pre_sweeps = p.get<int>("pre_sweeps");
+  s.post_sweeps = p.get<int>("post_sweeps");
+  s.deconvolve = p.get<int>("deconvolve");
+  s.subtract_self_potential = p.get<bool>("subtract_self_potential");
+  s.outlier_factor = p.get<double>("outlier_factor");
+  s.max_outliers = p.get<int>("max_outliers");
+  s.max_cells = p.get<long long>("max_cells");
+  s.accumulate = true;  // the gravity role adds to the accelerations
+
+  // Keys that belong to another sizing mode are errors, not silently ignored.
+  const char* mode_key[] = {"cells", "cell_width_over_h", "cells_across", "cell_width"};
+  const char* mode_name[] = {"cells", "cell_width_over_h", "cells_across", "cell_width"};
+  for (int i = 0; i < 4; ++i)
+    if (p.given(mode_key[i]) && sizing != mode_name[i])
+      p.error(mode_key[i], std::string("only applies with sizing: ") + mode_name[i] + " (sizing is " + sizing + ")");
+  if (s.deconvolve == 2 && s.margin_cells < 5)
+    p.error("margin_cells", "must be at least 5 with deconvolve: 2 (the five-point filter needs two more vertices)");
+  if (s.sizing == mg::Settings::Sizing::cells_across && s.cells_across <= 2 * s.margin_cells)
+    p.error("cells_across", "must exceed twice margin_cells");
+  if (s.pre_sweeps + s.post_sweeps < 1) p.error("post_sweeps", "need at least one smoothing sweep per cycle");
+  try {
+    mg::validate(s);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("gravity (multigrid): ") + e.what());
+  }
+  return s;
+}
+
+MultigridGravityModule::MultigridGravityModule(const Params& p, const RunContext&) : gravity_(settings_from(p)) {}
+
+void MultigridGravityModule::setup(State& s) {
+  s.declare_metric("gravity.cycles_coarse", "multigrid cycles on the coarse cubical box in the last solve");
+  s.declare_metric("gravity.cycles_fine", "multigrid cycles on the snug fine box in the last solve");
+  s.declare_metric("gravity.work_sweeps", "work of the last solve in equivalent fine-grid sweeps (ML91: ~8)");
+  s.declare_metric("gravity.H", "fine cell width H of the last solve (code length)");
+  s.declare_metric("gravity.fine_cells", "fine-grid cells of the last solve");
+  s.declare_metric("gravity.coarse_vertices", "vertices per axis of the coarse cube in the last solve");
+  s.declare_metric("gravity.outliers", "particles coupled by direct summation instead of the grid");
+  s.declare_metric("gravity.converged", "1 if both grids met the stopping rule in the last solve, else 0");
+  s.declare_metric("gravity.seconds", "wall time of the last multigrid gravity evaluation [s]");
+}
+
+void MultigridGravityModule::accelerations(State& s) {
+  Particles& p = s.particles;
+  const std::size_t n = p.size();
+  if (n == 0) return;
+  last_ = gravity_.compute(n, p.x.data(), p.y.data(), p.z.data(), p.m.data(), p.h.data(), 1.0 /* G, code units */,
+                           p.ax.data(), p.ay.data(), p.az.data(), p.phi.data());
+  ++solves_;
+  sum_work_ += last_.work_fine_sweeps;
+  sum_time_ += last_.t_total;
+  sum_cycles_ += last_.fine_cycles;
+  s.set_metric("gravity.cycles_coarse", last_.coarse_cycles);
+  s.set_metric("gravity.cycles_fine", last_.fine_cycles);
+  s.set_metric("gravity.work_sweeps", last_.work_fine_sweeps);
+  s.set_metric("gravity.H", last_.H);
+  s.set_metric("gravity.fine_cells", static_cast<double>(last_.fine_cells));
+  s.set_metric("gravity.coarse_vertices", last_.coarse_n);
+  s.set_metric("gravity.outliers", static_cast<double>(last_.outliers));
+  s.set_metric("gravity.converged", last_.converged ? 1.0 : 0.0);
+  s.set_metric("gravity.seconds", last_.t_total);
+  if (!last_.converged) {
+    ++unconverged_;
+    if (s.log && unconverged_ <= 10)
+      s.log->warn("gravity multigrid: step " + std::to_string(s.step) + ": no convergence in " +
+                  std::to_string(settings().max_cycles) + " cycles (last change / tolerance: coarse " +
+                  fmt("%.3g", last_.coarse_change) + ", fine " + fmt("%.3g", last_.fine_change) + ")");
+  }
+}
+
+void MultigridGravityModule::finish(State& s) {
+  if (!s.log || solves_ == 0) return;
+  const double k = static_cast<double>(solves_);
+  s.log->info("gravity multigrid: " + std::to_string(solves_) + " solves, mean " + fmt("%.2f", sum_cycles_ / k) +
+              " fine cycles, " + fmt("%.1f", sum_work_ / k) + " fine-sweep equivalents, " + fmt("%.4f", sum_time_ / k) +
+              " s per solve; last grid " + std::to_string(last_.nx) + "x" + std::to_string(last_.ny) + "x" +
+              std::to_string(last_.nz) + ", H = " + fmt("%.4g", last_.H) +
+              (unconverged_ ? ", " + std::to_string(unconverged_) + " unconverged solves" : std::string()));
+}
+
+}  // namespace cloudfall::plugins

@@ -1,0 +1,35 @@
+// `multigrid`: self-gravity by the two-box multigrid scheme of ML91 §6 (multigrid_gravity.hpp), G = 1 in
+// code units. Adds to the accelerations, writes the potential (physics.md §4), and reports its solve
+// statistics as per-step metrics (stats.csv columns gravity.*).
+#pragma once
+
+#include <cloudfall/params.hpp>
+#include <cloudfall/roles/gravity.hpp>
+
+#include <vector>
+
+#include "multigrid_gravity.hpp"
+
+namespace cloudfall::plugins {
+
+class MultigridGravityModule final : public Gravity {
+ public:
+  static ParamSpec describe();
+  MultigridGravityModule(const Params& params, const RunContext& context);
+
+  void setup(State& state) override;
+  void accelerations(State& state) override;
+  void finish(State& state) override;
+
+  const mg::Settings& settings() const { return gravity_.settings(); }
+  const mg::SolveStats& last_stats() const { return last_; }
+
+ private:
+  static mg::Settings settings_from(const Params& p);
+  mg::MultigridGravity gravity_;
+  mg::SolveStats last_;
+  long long solves_ = 0, unconverged_ = 0;
+  double sum_work_ = 0, sum_time_ = 0, sum_cycles_ = 0;
+};
+
+}  // namespace cloudfall::plugins

@@ -1,0 +1,92 @@
+// The `multigrid` plugin wrapper: parameter spec, construction from resolved parameters, and one
+// accelerations() call on a State (adds to a, writes phi, sets the metrics).
+#include <catch2/catch.hpp>
+#include <cloudfall/errors.hpp>
+#include <cloudfall/state.hpp>
+
+#include <cmath>
+#include <initializer_list>
+#include <string>
+#include <utility>
+
+#include "multigrid_plugin.hpp"
+#include "test_helpers.hpp"
+
+using namespace cloudfall;
+using cloudfall::plugins::MultigridGravityModule;
+
+namespace {
+
+// Resolve parameters as the core does for a YAML section: defaults filled in, given values marked given.
+Params resolve(std::initializer_list<std::pair<std::string, ParamValue>> given = {}) {
+  const ParamSpec spec = MultigridGravityModule::describe();
+  Params p(spec.name);
+  for (const ParamDef& d : spec.params())
+    if (d.default_value) p.set(d.name, *d.default_value, SourceLocation{}, false);
+  for (const auto& [key, value] : given) {
+    if (!spec.find(key)) throw std::logic_error("test sets unknown key " + key);
+    p.set(key, value, SourceLocation{}, true);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("multigrid parameter spec is complete and its defaults are the paper's", "[plugin]") {
+  const ParamSpec spec = MultigridGravityModule::describe();
+  CHECK(spec.name == "multigrid");
+  CHECK_FALSE(spec.description.empty());
+  for (const ParamDef& d : spec.params()) {
+    INFO(d.name);
+    CHECK_FALSE(d.doc.empty());
+    CHECK(d.default_value.has_value());
+  }
+  MultigridGravityModule g(resolve(), RunContext{});
+  CHECK(g.settings().cell_budget == 80000);
+  CHECK(g.settings().levels == 4);
+  CHECK(g.settings().min_vertices == 17);
+  CHECK(g.settings().tolerance == 1e-5);
+  CHECK(g.settings().accumulate);
+}
+
+TEST_CASE("multigrid rejects inconsistent parameters", "[plugin]") {
+  CHECK_THROWS_AS(MultigridGravityModule(resolve({{"cell_width", 0.1}}), RunContext{}), ConfigError);
+  CHECK_THROWS_AS(MultigridGravityModule(resolve({{"margin_cells", 4LL}}), RunContext{}), ConfigError);
+  CHECK_NOTHROW(MultigridGravityModule(resolve({{"margin_cells", 4LL}, {"deconvolve", 1LL}}), RunContext{}));
+  CHECK_NOTHROW(MultigridGravityModule(resolve({{"sizing", std::string("cell_width")}, {"cell_width", 0.1}}), RunContext{}));
+}
+
+TEST_CASE("multigrid accelerations add to a, write phi and report metrics", "[plugin]") {
+  const mgtest::Particles src = mgtest::bcc_sphere(4000, 1.0, 1.0);
+  State s;
+  Particles& p = s.particles;
+  p.resize(src.size());
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    p.id[i] = static_cast<std::int64_t>(i);
+    p.x[i] = src.x[i];
+    p.y[i] = src.y[i];
+    p.z[i] = src.z[i];
+    p.m[i] = src.m[i];
+    p.h[i] = 0.1;
+    p.ax[i] = 1.0;  // something already there (hydro): gravity must add to it
+    p.ay[i] = p.az[i] = 0.0;
+  }
+  MultigridGravityModule g(resolve(), RunContext{});
+  g.setup(s);
+  g.accelerations(s);
+  double worst = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
+    if (r > 0.7) continue;
+    // uniform sphere: g = −r (G = M = R = 1), φ = −(3 − r²)/2
+    worst = std::max(worst, std::abs(p.ax[i] - (1.0 - p.x[i])));
+    // the particle's own potential G m K/H ≈ 6e-3 is excluded from phi (the continuum includes it): 1e-2
+    CHECK(p.phi[i] == Approx(-0.5 * (3 - r * r)).epsilon(1e-2));
+  }
+  CHECK(worst < 2e-2);  // the lattice of 4000 points vs the continuum sphere, H ≈ 0.08
+  CHECK(s.metric("gravity.converged") == 1.0);
+  CHECK(s.metric("gravity.cycles_fine") >= 1.0);
+  CHECK(s.metric("gravity.work_sweeps") > 0.0);
+  CHECK(s.metric("gravity.fine_cells") <= 80000.0);
+  CHECK(s.metric("gravity.H") == Approx(g.last_stats().H));
+}
