@@ -45,6 +45,10 @@ CLOUDFALL_API PreparedRun prepare_run(const RunOptions& options);
 // Creates the modules of a prepared run (the `check` command stops here).
 CLOUDFALL_API ModuleSet create_modules(PreparedRun& run, Log& log);
 
+// Makes the particles (declare_fields, the initial conditions, setup) and evaluates the initial
+// state (density, u from T, derivatives); then every module's initial_report. Writes nothing.
+CLOUDFALL_API void initialise_state(ModuleSet& modules, State& state, const UnitSystem& units, Log& log);
+
 // The whole run; returns the process exit code. Errors are reported to stderr.
 CLOUDFALL_API int run_simulation(const RunOptions& options);
 

@@ -178,8 +178,11 @@ int cmd_check(const std::vector<std::string>& args) {
   core::RunLog log;
   core::ModuleSet modules = core::create_modules(run, log);
   std::cout << run.config.resolved_yaml;
+  State state;
+  core::initialise_state(modules, state, run.units, log);
   for (const auto& w : run.plugins->warnings()) std::cerr << "warning: " << w << "\n";
-  std::cerr << o.config_file << ": ok (" << run.config.modules.size() << " modules)\n";
+  std::cerr << o.config_file << ": ok (" << run.config.modules.size() << " modules, " << state.particles.size()
+            << " particles)\n";
   return 0;
 }
 

@@ -220,21 +220,9 @@ int Simulation::execute() {
   for (const auto& w : run_.plugins->warnings()) log_.warn(w);
   ms_ = create_modules(run_, log_);
 
-  s_.units = run_.units;
-  s_.log = &log_;
-  for (const auto& [name, mod] : ms_.all()) stage(name, "declare_fields", s_, [&] { mod->declare_fields(s_.particles); });
-  ParticleBuilder builder(s_.particles);
-  for (auto& ic : ms_.initial_conditions) stage(ic.name(), "generate", s_, [&] { ic->generate(builder, s_); });
-  if (s_.particles.size() == 0) throw Error("the initial conditions made no particles");
-  s_.eos = ms_.eos.get();
-  for (const auto& [name, mod] : ms_.all()) stage(name, "setup", s_, [&] { mod->setup(s_); });
-  log_.info("particles: " + std::to_string(s_.particles.size()) + "; units: M = " +
-            fmt("%.4g", s_.units.mass_g) + " g, R = " + fmt("%.4g", s_.units.length_cm) + " cm, tau = " +
-            fmt("%.4g", s_.units.time_s / constants::year) + " yr");
-
-  CoreDriver driver(ms_);
   t0_ = std::chrono::steady_clock::now();
-  driver.initialise(s_);
+  initialise_state(ms_, s_, run_.units, log_);
+  CoreDriver driver(ms_);
   stats_.open((dir_ / "stats.csv").string(), s_.metric_names());
   log_row(wall());
   write_snapshot();
@@ -303,6 +291,24 @@ int Simulation::execute() {
 }
 
 }  // namespace
+
+void initialise_state(ModuleSet& ms, State& s, const UnitSystem& units, Log& log) {
+  s.units = units;
+  s.log = &log;
+  for (const auto& [name, mod] : ms.all()) stage(name, "declare_fields", s, [&] { mod->declare_fields(s.particles); });
+  ParticleBuilder builder(s.particles);
+  for (auto& ic : ms.initial_conditions) stage(ic.name(), "generate", s, [&] { ic->generate(builder, s); });
+  if (s.particles.size() == 0) throw Error("the initial conditions made no particles");
+  s.eos = ms.eos.get();
+  s.cooling = ms.cooling.empty() ? nullptr : ms.cooling.front().get();
+  for (const auto& [name, mod] : ms.all()) stage(name, "setup", s, [&] { mod->setup(s); });
+  log.info("particles: " + std::to_string(s.particles.size()) + "; units: M = " + fmt("%.4g", s.units.mass_g) +
+           " g, R = " + fmt("%.4g", s.units.length_cm) + " cm, tau = " + fmt("%.4g", s.units.time_s / constants::year) +
+           " yr");
+  CoreDriver driver(ms);
+  driver.initialise(s);
+  for (const auto& [name, mod] : ms.all()) stage(name, "initial_report", s, [&] { mod->initial_report(s, log); });
+}
 
 int run_simulation(const RunOptions& o) {
   PreparedRun run = prepare_run(o);

@@ -43,6 +43,9 @@ class CLOUDFALL_API Module {
   virtual double dt_limit(const State&) const { return std::numeric_limits<double>::infinity(); }
   // Called once at the end of the run (summaries to the log).
   virtual void finish(State&) {}
+  // A report on the initial state (after the first evaluation), printed by `cloudfall check` and
+  // at the start of a run; e.g. the stability parameters of ML91 sec. 7. Nothing by default.
+  virtual void initial_report(const State&, Log&) const {}
   // `cloudfall tabulate NAME`: the axes this module tabulates over (none: it does not tabulate),
   // and the table for the given axis values (in the order of tabulate_axes()).
   virtual std::vector<TableAxis> tabulate_axes() const { return {}; }

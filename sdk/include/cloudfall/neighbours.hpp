@@ -216,10 +216,19 @@ void CellList::for_each_range(double px, double py, double pz, double radius, F&
       int xlo = xlo0, xhi = xhi0;
       if (!full[0]) {
         const double half = std::sqrt(r2 - g2) * (1.0 + 1e-12);
-        const double a = std::floor((p[0] - half - lo_[0]) / width_[0]);
-        const double b = std::floor((p[0] + half - lo_[0]) / width_[0]);
-        if (a > xlo) xlo = static_cast<int>(a);  // compared as doubles first: no int overflow
-        if (b < xhi) xhi = static_cast<int>(b);
+        // floor(), inlined (no SSE4.1 round instruction in the baseline ISA), on values clamped
+        // to the window first so that the conversion cannot overflow.
+        auto clamped_floor = [](double v, int lo, int hi) {
+          if (v <= lo) return lo;
+          if (v >= hi + 1) return hi + 1;
+          const int i = static_cast<int>(v);
+          return i - (v < i ? 1 : 0);
+        };
+        const double inv_w = 1.0 / width_[0];
+        const int a = clamped_floor((p[0] - half - lo_[0]) * inv_w, xlo, xhi);
+        const int b = clamped_floor((p[0] + half - lo_[0]) * inv_w, xlo - 1, xhi);
+        xlo = a;
+        xhi = b < xhi ? b : xhi;
         if (xlo > xhi) continue;
       }
       // The x window [xlo, xhi] in up to three contiguous pieces: below 0, inside, above nx-1.

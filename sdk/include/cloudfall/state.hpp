@@ -12,6 +12,7 @@
 namespace cloudfall {
 
 class Eos;
+class Cooling;
 
 // Messages go to the terminal and to the run's log file.
 class CLOUDFALL_API Log {
@@ -46,6 +47,8 @@ class CLOUDFALL_API State {
 
   // The run's equation of state (null when none): cooling asks it for u(T, rho) in the implicit solve.
   const Eos* eos = nullptr;
+  // The run's cooling module (null when none), for diagnostics that need a cooling time.
+  const Cooling* cooling = nullptr;
 
   // Per-step numbers a module reports ("gravity.cycles", "cooling.evals_mean", ...). Declare a
   // metric once in setup(); its latest value is written as an extra stats.csv column.

@@ -15,6 +15,9 @@ class CLOUDFALL_API Cooling : public Module {
   // On exit: particles.u = u at the end of the step and particles.T its temperature. The core
   // accounts the radiated energy as sum m (u_start + dt Q - u).
   virtual void energy_update(State& s, double dt) = 0;
+  // The cooling time rho u / |Lambda - Gamma| (code time units; infinity where nothing cools) of
+  // gas at temperature T [K], code density rho and specific energy u (code units), for diagnostics.
+  virtual double cooling_time(const State& s, double T, double rho, double u) const = 0;
 };
 
 }  // namespace cloudfall

@@ -1,0 +1,2 @@
+cloudfall_add_plugin(cf_diagnostics_jeans_monitor SOURCES src/jeans_monitor.cpp)
+cloudfall_add_test(test_jeans_monitor SOURCES tests/test_jeans.cpp)
