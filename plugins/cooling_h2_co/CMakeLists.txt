@@ -25,3 +25,10 @@ if(CLOUDFALL_BUILD_TESTS)
     LABELS validation)
   target_include_directories(test_cooling_h2_co_parcel PRIVATE src ${CF_EOS_MOLECULAR_SRC})
 endif()
+
+# cf_bench_thermo: ns per particle of the molecular EOS and of the implicit cooling update
+# (scripts/run-benchmarks); plain executable, linked to the core like the tests.
+add_executable(cf_bench_thermo bench/bench_cooling.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS}
+               ${CF_EOS_MOLECULAR_SRC}/molecular_table.cpp ${CF_EOS_MOLECULAR_SRC}/molecular_eos.cpp)
+target_include_directories(cf_bench_thermo PRIVATE src ${CF_EOS_MOLECULAR_SRC})
+target_link_libraries(cf_bench_thermo PRIVATE cloudfall_core OpenMP::OpenMP_CXX)

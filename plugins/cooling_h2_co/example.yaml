@@ -30,7 +30,8 @@ cooling:
   hydrogen_fraction: 0.75        # must match the EOS
   helium_fraction: 0.25
   stop_rule: step_relative       # paper = ML91 eq. 5.2 (over-cools short steps by ~10%, README)
-  substep_cooling_times: 0.008   # sub-cycle eq. 5.1 in steps of 0.008 t_cool (0: one solve, ML91)
+  scheme: tr_bdf2                # TR-BDF2 sub-steps (2nd order, L-stable); backward_euler = eq. 5.1
+  substep_cooling_times: 0.2     # sub-steps of 0.2 t_cool (backward_euler + 0: one solve, ML91)
   max_substeps: 256
   relative_tolerance: 1.0e-3
   T_floor: 1 K

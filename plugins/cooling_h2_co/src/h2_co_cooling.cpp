@@ -52,6 +52,8 @@ cooling::ImplicitEnergyOptions solver_from(const Params& p) {
 
 cooling::SubcyclingOptions subcycling_from(const Params& p) {
   cooling::SubcyclingOptions o;
+  o.scheme = p.get<std::string>("scheme") == "backward_euler" ? cooling::CoolingScheme::backward_euler
+                                                               : cooling::CoolingScheme::tr_bdf2;
   o.substep_cooling_times = p.get<double>("substep_cooling_times");
   o.max_substeps = p.get<int>("max_substeps");
   return o;
@@ -91,11 +93,15 @@ ParamSpec H2CoCooling::describe() {
   s.optional<double>("relative_tolerance", 1e-3, "tolerance of the stop test (ML91 eq. 5.2: 1e-3)")
       .min_exclusive(0.0)
       .max(0.1);
-  s.optional<double>("substep_cooling_times", 0.008,
-                     "sub-cycle eq. 5.1 when dt exceeds this many cooling times u rho/Lambda (at the start of the "
-                     "step): n = ceil(dt / (this t_cool)) equal sub-steps; 0: one solve per step (ML91)")
+  s.optional<std::string>("scheme", "tr_bdf2",
+                          "sub-step scheme: tr_bdf2 (second order, L-stable, two eq.-5.1-form solves per sub-step) or "
+                          "backward_euler (eq. 5.1; with substep_cooling_times = 0 the paper's single solve)")
+      .choices({"tr_bdf2", "backward_euler"});
+  s.optional<double>("substep_cooling_times", 0.2,
+                     "sub-cycle when dt exceeds this many cooling times u rho/|Lambda - Gamma| (at the start of the "
+                     "step): n = ceil(dt / (this t_cool)) equal sub-steps; 0: one sub-step (with backward_euler: ML91)")
       .min(0.0);
-  s.optional<int>("max_substeps", 256, "cap on the number of eq.-5.1 sub-steps per particle and step").range(1, 100000);
+  s.optional<int>("max_substeps", 256, "cap on the number of sub-steps per particle and step").range(1, 100000);
   s.optional<double>("T_floor", 1.0, "lowest temperature the implicit solve may return").unit("K").min_exclusive(0.0);
   s.optional<double>("T_ceiling", 1.0e5, "highest temperature the implicit solve may return (and table edge)")
       .unit("K")
@@ -132,10 +138,12 @@ H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
 
 void H2CoCooling::setup(State& s) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
-  s.declare_metric(metric_evals_mean, "mean evaluations of f (eq. 5.1) per implicit solve (sub-step) in the last step");
-  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve (sub-step) in the last step");
-  s.declare_metric(metric_substeps_mean, "mean eq.-5.1 sub-steps per particle in the last step (1: no sub-cycling)");
-  s.declare_metric(metric_substeps_max, "largest number of eq.-5.1 sub-steps of one particle in the last step");
+  s.declare_metric(metric_evals_mean, "mean evaluations of f per implicit (eq.-5.1-form) solve in the last step");
+  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
+  s.declare_metric(metric_substeps_mean, "mean sub-steps per particle in the last step (1: no sub-cycling)");
+  s.declare_metric(metric_substeps_max, "largest number of sub-steps of one particle in the last step");
+  s.declare_metric(metric_solves_mean, "mean implicit solves per particle in the last step (tr_bdf2: 2 per sub-step)");
+  s.declare_metric(metric_fallbacks, "tr_bdf2 sub-steps redone as backward Euler (monotonicity guard) in the last step");
   s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
   s.declare_metric(metric_unconverged,
                    "particle updates so far with a sub-step solve that ended on the floor, ceiling or iteration cap");
@@ -154,11 +162,11 @@ void H2CoCooling::energy_update(State& s, double dt) {
   const double t_unit = units_.time_s;
   const double dt_s = dt * t_unit;
   const double nH_per_rho = X_ / constants::m_H;  // n_tot = rho X / m_H
-  long long evaluations = 0, substeps = 0, unconverged = 0;
+  long long evaluations = 0, substeps = 0, solves = 0, fallbacks = 0, unconverged = 0;
   int evaluations_max = 0, substeps_max = 0;
   double t_cool_min = std::numeric_limits<double>::infinity();
 
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluations, substeps, unconverged) \
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluations, substeps, solves, fallbacks, unconverged) \
     reduction(max : evaluations_max, substeps_max) reduction(min : t_cool_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
     const auto i = static_cast<std::size_t>(si);
@@ -182,17 +190,21 @@ void H2CoCooling::energy_update(State& s, double dt) {
     p.T[i] = r.T1;
     evaluations += r.evaluations;
     substeps += r.substeps;
+    solves += r.solves;
+    fallbacks += r.fallbacks;
     evaluations_max = std::max(evaluations_max, r.max_evaluations);
     substeps_max = std::max(substeps_max, r.substeps);
     if (r.status != cooling::ImplicitEnergyStatus::converged) ++unconverged;
-    const double net = net_cooling(step.n, r.T1);
+    const double net = r.net1;  // (Lambda - Gamma)(T1), from the last solve
     if (net != 0.0) t_cool_min = std::min(t_cool_min, step.rho * r.u1 / std::abs(net) / t_unit);
   }
-  solves_ += substeps;
+  solves_ += solves;
   updates_ += n;
   evaluations_ += evaluations;
   unconverged_ += unconverged;
-  s.set_metric(metric_evals_mean, substeps > 0 ? static_cast<double>(evaluations) / static_cast<double>(substeps) : 0.0);
+  s.set_metric(metric_evals_mean, solves > 0 ? static_cast<double>(evaluations) / static_cast<double>(solves) : 0.0);
+  s.set_metric(metric_solves_mean, n > 0 ? static_cast<double>(solves) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_fallbacks, static_cast<double>(fallbacks));
   s.set_metric(metric_evals_max, evaluations_max);
   s.set_metric(metric_substeps_mean, n > 0 ? static_cast<double>(substeps) / static_cast<double>(n) : 0.0);
   s.set_metric(metric_substeps_max, substeps_max);
@@ -219,6 +231,15 @@ double H2CoCooling::minimum_cooling_time(const State& s) const {
   return t_min / units_.time_s;
 }
 
+double H2CoCooling::cooling_time(const State& s, double T, double rho, double u) const {
+  if (!s.eos) return std::numeric_limits<double>::infinity();
+  const double rho_cgs = rho * units_.density_g_cm3;
+  const double y = dissociation_from_mu(s.eos->mean_molecular_weight(T, rho));
+  const double net = table_.rates(rho_cgs * X_ / constants::m_H, T, y).total;
+  if (net == 0.0) return std::numeric_limits<double>::infinity();
+  return rho_cgs * u * units_.specific_energy_erg_g / std::abs(net) / units_.time_s;
+}
+
 double H2CoCooling::dt_limit(const State& s) const {
   if (!(dt_cooling_factor_ > 0.0)) return std::numeric_limits<double>::infinity();
   return dt_cooling_factor_ * minimum_cooling_time(s);
@@ -228,7 +249,7 @@ void H2CoCooling::finish(State& s) {
   if (!s.log || solves_ == 0) return;
   std::ostringstream msg;
   msg << "h2_co: " << updates_ << " particle updates, " << solves_ << " implicit solves ("
-      << static_cast<double>(solves_) / static_cast<double>(updates_) << " sub-steps per update), "
+      << static_cast<double>(solves_) / static_cast<double>(updates_) << " per update), "
       << static_cast<double>(evaluations_) / static_cast<double>(solves_)
       << " evaluations of f per solve on average, " << unconverged_ << " updates not converged";
   (unconverged_ > 0 ? s.log->warn(msg.str()) : s.log->info(msg.str()));

@@ -20,9 +20,11 @@ class H2CoCooling final : public Cooling {
               const cooling::SubcyclingOptions& subcycling = {});
 
   void setup(State& s) override;
-  // eq. 5.1 per particle (sub-cycled when dt > substep_cooling_times t_cool), OpenMP inside
+  // TR-BDF2 (or eq.-5.1) sub-steps per particle (sub-cycled when dt > substep_cooling_times t_cool), OpenMP
   void energy_update(State& s, double dt) override;
   double dt_limit(const State& s) const override;
+  // rho u / |Lambda - Gamma| at (T, rho, u) [code units], y from the run's EOS (Cooling role)
+  double cooling_time(const State& s, double T, double rho, double u) const override;
   void finish(State& s) override;
   std::vector<TableAxis> tabulate_axes() const override;
   Table tabulate(const std::vector<std::vector<double>>& axes) const override;
@@ -34,6 +36,8 @@ class H2CoCooling final : public Cooling {
   static constexpr const char* metric_evals_max = "cooling.evals_max";
   static constexpr const char* metric_substeps_mean = "cooling.substeps_mean";
   static constexpr const char* metric_substeps_max = "cooling.substeps_max";
+  static constexpr const char* metric_solves_mean = "cooling.solves_mean";
+  static constexpr const char* metric_fallbacks = "cooling.fallbacks";
   static constexpr const char* metric_t_cool_min = "cooling.t_cool_min";
   static constexpr const char* metric_unconverged = "cooling.unconverged";
 

@@ -9,9 +9,10 @@
 // discontinuous (zero for T <= 5 K, H2 terms from 50 K).
 //
 // Eq. 5.1 is one backward-Euler step, first order in dt. `integrate_energy` (below) sub-cycles
-// it: a step longer than `substep_cooling_times` cooling times is split into equal sub-steps,
-// each an eq.-5.1 solve with the same Q_half, rho_half and n_half (operator splitting, Q held
-// constant over the step).
+// the step (equal sub-steps, Q_half, rho_half and n_half held constant: operator splitting) with
+// the second-order, L-stable TR-BDF2 scheme by default, whose two stages are each a solve of the
+// eq.-5.1 form u(T) - target + c Lambda(n, T)/rho = 0 by the same solver; or, as an option, with
+// plain eq.-5.1 (backward-Euler) sub-steps, which with no sub-cycling is the paper's scheme.
 #pragma once
 
 #include <algorithm>
@@ -65,6 +66,7 @@ struct ImplicitEnergyResult {
   double u1 = 0.0;      // erg/g, u(T1)
   int evaluations = 0;  // evaluations of f
   ImplicitEnergyStatus status = ImplicitEnergyStatus::converged;
+  double net1 = 0.0;    // erg cm^-3 s^-1, (Lambda - Gamma)(n, T1) as evaluated inside f (no extra call)
 };
 
 namespace detail {
@@ -79,15 +81,17 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
                                        NetCooling&& net_cooling,
                                        const ImplicitEnergyOptions& o = {}) {
   ImplicitEnergyResult r;
-  double u_last = 0.0;
+  double u_last = 0.0, net_last = 0.0;
   auto f = [&](double T) {
     ++r.evaluations;
     u_last = u_of_T(T);
-    return u_last - p.target + p.dt * net_cooling(p.n, T) / p.rho;  // eq. 5.1
+    net_last = net_cooling(p.n, T);
+    return u_last - p.target + p.dt * net_last / p.rho;  // eq. 5.1
   };
-  auto finish = [&](double T, double u, ImplicitEnergyStatus status) {
+  auto finish = [&](double T, double u, double net, ImplicitEnergyStatus status) {
     r.T1 = T;
     r.u1 = u;
+    r.net1 = net;
     r.status = status;
     return r;
   };
@@ -99,13 +103,13 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
     // Cooling alone can only lower T, and u > 0: if f(T_floor) >= 0 there is no root above the
     // floor (f increases with T). With heating a root may still exist, so bracket as usual.
     const double f_floor = f(o.T_floor);
-    if (f_floor >= 0.0) return finish(o.T_floor, u_last, ImplicitEnergyStatus::floored);
+    if (f_floor >= 0.0) return finish(o.T_floor, u_last, net_last, ImplicitEnergyStatus::floored);
   }
 
   // 1. bracket: move down while f > 0, up while f < 0
-  double Ta = T0, fa = f(Ta), ua = u_last;
+  double Ta = T0, fa = f(Ta), ua = u_last, na = net_last;
   const double f_start = fa;
-  if (fa == 0.0) return finish(Ta, ua, ImplicitEnergyStatus::converged);
+  if (fa == 0.0) return finish(Ta, ua, na, ImplicitEnergyStatus::converged);
   const bool down = fa > 0.0;
   double Tb = Ta, fb = fa;
   bool bracketed = false;
@@ -116,7 +120,7 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
     else Tb = down ? 0.5 * Ta : 2.0 * Ta;
     Tb = std::clamp(Tb, o.T_floor, o.T_ceiling);
     if (Tb == Ta)
-      return finish(Ta, ua, down ? ImplicitEnergyStatus::floored : ImplicitEnergyStatus::capped);
+      return finish(Ta, ua, na, down ? ImplicitEnergyStatus::floored : ImplicitEnergyStatus::capped);
     fb = f(Tb);
     if (fa * fb <= 0.0) {
       bracketed = true;
@@ -125,10 +129,11 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
     Ta = Tb;
     fa = fb;
     ua = u_last;
+    na = net_last;
   }
   if (!bracketed)
-    return finish(Ta, ua, down ? ImplicitEnergyStatus::floored : ImplicitEnergyStatus::capped);
-  if (fb == 0.0) return finish(Tb, u_last, ImplicitEnergyStatus::converged);
+    return finish(Ta, ua, na, down ? ImplicitEnergyStatus::floored : ImplicitEnergyStatus::capped);
+  if (fb == 0.0) return finish(Tb, u_last, net_last, ImplicitEnergyStatus::converged);
 
   double lo = Ta, f_lo = fa, hi = Tb, f_hi = fb;
   if (f_lo > 0.0) {
@@ -141,7 +146,7 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
   const double f_scale = std::abs(p.target) > 0.0 ? std::abs(p.target) : 1.0;
   constexpr double bracket_floor = 1e-12;  // step_relative: ends iterations at round-off
   double T_previous = Tb;
-  double Tn = Tb, un = u_last;
+  double Tn = Tb, un = u_last, nn = net_last;
   int last_replaced = 0;                   // step_relative (Illinois): -1 lo, +1 hi
   double w_lo = 1.0, w_hi = 1.0;           // Illinois weights on f(lo), f(hi)
   for (int k = 0; k < o.max_iterations; ++k) {
@@ -153,7 +158,8 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
     }
     const double fn = f(Tn);
     un = u_last;
-    if (fn == 0.0) return finish(Tn, un, ImplicitEnergyStatus::converged);
+    nn = net_last;
+    if (fn == 0.0) return finish(Tn, un, nn, ImplicitEnergyStatus::converged);
     const int side = fn < 0.0 ? -1 : +1;  // which end is replaced
     if (side < 0) {
       lo = Tn;
@@ -175,26 +181,59 @@ ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_
              hi - lo < std::max(tol * std::min(std::abs(Tn - T0), Tn), bracket_floor * T0);
     }
     T_previous = Tn;
-    if (done) return finish(Tn, un, ImplicitEnergyStatus::converged);
+    if (done) return finish(Tn, un, nn, ImplicitEnergyStatus::converged);
   }
-  return finish(Tn, un, ImplicitEnergyStatus::iteration_limit);
+  return finish(Tn, un, nn, ImplicitEnergyStatus::iteration_limit);
 }
 
 // ---------------------------------------------------------------------------------------------
-// Sub-cycled update: dt split into n equal sub-steps h = dt/n, each solved by eq. 5.1 with
-//   target_k = u_k + h Q_half   (u_0 = u_start, u_{k+1} = u(T_{k+1}))
-// and the same rho_half / n_half, so that u_n = u_start + dt Q_half - sum_k h Lambda(T_{k+1})/rho
-// (up to each solve's residual): the energy radiated is still u_start + dt Q - u1.
-// n = ceil(dt / (substep_cooling_times t_cool)), t_cool = rho u_start / |Lambda - Gamma|(n, T0)
-// at the start of the step, capped at max_substeps; n = 1 (one solve, the paper) when
+// Sub-cycled update. du/dt = g(u) = Q - (Lambda - Gamma)(n, T(u))/rho with Q = Q_half, rho_half
+// and n_half held constant over the step (operator splitting). dt is split into N equal
+// sub-steps h = dt/N, N = ceil(dt / (substep_cooling_times t_cool)), t_cool = rho u_start /
+// |Lambda - Gamma|(n, T0) at the start of the step, N <= max_substeps; N = 1 when
 // substep_cooling_times = 0, max_substeps = 1 or Lambda - Gamma = 0 at T0.
+//
+// scheme = backward_euler: each sub-step is eq. 5.1, target = u_k + h Q, c = h (first order).
+//   With substep_cooling_times = 0 this is exactly the paper's single eq.-5.1 solve.
+// scheme = tr_bdf2 (default; Bank et al. 1985, Hosea & Shampine 1996), gamma = 2 - sqrt(2).
+//   Every stage is a solve of the eq.-5.1 form u(T) - target + c Lambda(n, T)/rho = 0:
+//   stage 1, trapezoidal rule over gamma h:
+//     u_g = u_k + (gamma h/2) [g(u_k) + g(u_g)]
+//     => target_1 = u_k + gamma h Q - (gamma h/2) Lambda(T_k)/rho,   c_1 = gamma h/2
+//   stage 2, BDF2 through (t_k, u_k), (t_k + gamma h, u_g), (t_k + h, u_k+1):
+//     u_k+1 = A u_g - B u_k + D h g(u_k+1),  A = 1/(gamma(2-gamma)), B = (1-gamma)^2/(gamma(2-gamma)),
+//     D = (1-gamma)/(2-gamma)   (A - B = 1)
+//     => target_2 = A u_g - B u_k + D h Q,   c_2 = D h
+//   Q enters u_k+1 with weight gamma A + D = 1: u_k+1 = u_k + h Q - h [w (Lambda_k + Lambda_g) +
+//   D Lambda_k+1]/rho, w = 1/(2(2-gamma)), 2w + D = 1. So the heat added is exactly h Q per
+//   sub-step and the core's e_rad = u_start + dt Q - u1 is the radiated energy (to the solves'
+//   residuals). Lambda(T_k) is the net cooling the previous stage-2 solve already evaluated at
+//   its root (ImplicitEnergyResult::net1): no extra evaluation per sub-step.
+//   Guard (monotonicity / L-stability in the nonlinear, discontinuous setting): g is autonomous
+//   over the step, so the exact solution is monotone and never crosses a zero of g (an
+//   equilibrium with heating, or the T <= 5 K cut-off below which Lambda = 0). TR-BDF2 is L-stable
+//   for linear problems but its amplification factor turns (slightly) negative for h > (1 + sqrt 2)
+//   relaxation times, its trapezoidal stage goes negative for h > 3.4 of them, and the explicit
+//   half of Lambda(T_k) in target_1 can carry T across the 5 K cut-off. A sub-step is therefore
+//   accepted only if both stages converged and g(u_k+1) has the sign of g(u_k) (g(u_k) = 0: always);
+//   otherwise it is redone from u_k as one backward-Euler (eq. 5.1) solve, which is monotone, stops
+//   at the cut-off / equilibrium and cannot go negative. This only happens for very stiff
+//   sub-steps (max_substeps binding) and at the sub-step that reaches 5 K or an equilibrium.
+enum class CoolingScheme { tr_bdf2, backward_euler };
 
-// Defaults are the plugin's (README): eq. 5.1 is first order with a global error in T of about
-// 0.9 substep_cooling_times on the static parcel at 0.5 tau, so 1% needs <= 0.01 (0.008: 0.72%).
+// Defaults are the plugin's (README: error vs substep_cooling_times on the static parcel).
 struct SubcyclingOptions {
-  double substep_cooling_times = 0.008;  // sub-step length in cooling times (0: no sub-cycling)
-  int max_substeps = 256;                // cap on the number of sub-steps per step
+  CoolingScheme scheme = CoolingScheme::tr_bdf2;
+  double substep_cooling_times = 0.2;  // sub-step length in cooling times (0: no sub-cycling)
+  int max_substeps = 256;              // cap on the number of sub-steps per step
 };
+
+namespace tr_bdf2 {
+inline const double gamma = 2.0 - std::sqrt(2.0);
+inline const double A = 1.0 / (gamma * (2.0 - gamma));
+inline const double B = (1.0 - gamma) * (1.0 - gamma) / (gamma * (2.0 - gamma));
+inline const double D = (1.0 - gamma) / (2.0 - gamma);
+}  // namespace tr_bdf2
 
 struct ImplicitEnergyStep {
   double T0 = 0.0;       // K, temperature at the start of the step (T(u_start))
@@ -208,10 +247,13 @@ struct ImplicitEnergyStep {
 struct SubcycledEnergyResult {
   double T1 = 0.0;          // K, after the last sub-step
   double u1 = 0.0;          // erg/g, u(T1)
-  int substeps = 0;         // eq.-5.1 solves made
-  int evaluations = 0;      // evaluations of f, all sub-steps
-  int max_evaluations = 0;  // largest number of evaluations in one sub-step solve
-  ImplicitEnergyStatus status = ImplicitEnergyStatus::converged;  // first sub-step that was not
+  double net1 = 0.0;        // erg cm^-3 s^-1, (Lambda - Gamma)(n, T1) (from the last solve)
+  int substeps = 0;         // sub-steps made
+  int solves = 0;           // implicit (eq.-5.1-form) solves, all stages and fallbacks
+  int fallbacks = 0;        // tr_bdf2 sub-steps redone as backward Euler (guard above)
+  int evaluations = 0;      // evaluations of f, all solves (Lambda(T0) for the count: 1 more call)
+  int max_evaluations = 0;  // largest number of evaluations in one solve
+  ImplicitEnergyStatus status = ImplicitEnergyStatus::converged;  // first solve that was not
 };
 
 // Number of sub-steps for a step dt at cooling time t_cool (t_cool <= 0 or not finite: 1).
@@ -227,30 +269,69 @@ template <class UofT, class NetCooling>
 SubcycledEnergyResult integrate_energy(const ImplicitEnergyStep& step, UofT&& u_of_T,
                                        NetCooling&& net_cooling, const ImplicitEnergyOptions& o,
                                        const SubcyclingOptions& s) {
-  int n_sub = 1;
-  if (s.substep_cooling_times > 0.0 && s.max_substeps > 1 && step.T0 > 0.0 &&
-      std::isfinite(step.T0)) {
-    const double net = net_cooling(step.n, step.T0);  // Lambda - Gamma at the start of the step
-    if (net != 0.0) n_sub = substep_count(step.dt, step.rho * step.u_start / std::abs(net), s);
+  SubcycledEnergyResult out;
+  const bool trbdf2 = s.scheme == CoolingScheme::tr_bdf2;
+  const bool valid_T0 = step.T0 > 0.0 && std::isfinite(step.T0);
+  const bool subcycle = s.substep_cooling_times > 0.0 && s.max_substeps > 1;
+  // Lambda - Gamma at T0: for the sub-step count, and for tr_bdf2's first stage-1 target
+  double net_k = 0.0;
+  bool have_net = false;
+  if (valid_T0 && (subcycle || trbdf2)) {
+    net_k = net_cooling(step.n, step.T0);
+    have_net = true;  // not counted in `evaluations` (f, i.e. u and Lambda, inside the solves)
   }
-  const double h = step.dt / n_sub, h_heating = step.heating / n_sub;
+  int n_sub = 1;
+  if (subcycle && have_net && net_k != 0.0)
+    n_sub = substep_count(step.dt, step.rho * step.u_start / std::abs(net_k), s);
+  const double h = step.dt / n_sub, hQ = step.heating / n_sub;
+
   ImplicitEnergyProblem p;
-  p.T0 = step.T0;
-  p.target = step.u_start + h_heating;
-  p.dt = h;
   p.rho = step.rho;
   p.n = step.n;
-  SubcycledEnergyResult out;
-  for (int k = 0; k < n_sub; ++k) {
+  auto solve = [&](double T_guess, double target, double c) {
+    p.T0 = T_guess;
+    p.target = target;
+    p.dt = c;
     const ImplicitEnergyResult r = solve_temperature(p, u_of_T, net_cooling, o);
-    out.T1 = r.T1;
-    out.u1 = r.u1;
+    ++out.solves;
     out.evaluations += r.evaluations;
     out.max_evaluations = std::max(out.max_evaluations, r.evaluations);
-    if (out.status == ImplicitEnergyStatus::converged) out.status = r.status;
-    p.T0 = r.T1;
-    p.target = r.u1 + h_heating;
+    return r;
+  };
+  auto note = [&](ImplicitEnergyStatus st) {
+    if (out.status == ImplicitEnergyStatus::converged) out.status = st;
+  };
+
+  double T_k = step.T0, u_k = step.u_start;
+  for (int k = 0; k < n_sub; ++k) {
+    ImplicitEnergyResult r;
+    bool accepted = false;
+    if (trbdf2 && have_net) {
+      const double gamma = tr_bdf2::gamma, A = tr_bdf2::A, B = tr_bdf2::B, D = tr_bdf2::D;
+      const double g_k = hQ - h * net_k / p.rho;  // h g(u_k)
+      // stage 1, trapezoidal over gamma h: target_1 = u_k + gamma h Q - (gamma h/2) Lambda_k/rho
+      const ImplicitEnergyResult r1 =
+          solve(T_k, u_k + gamma * hQ - 0.5 * gamma * h * net_k / p.rho, 0.5 * gamma * h);
+      if (r1.status == ImplicitEnergyStatus::converged) {
+        // stage 2, BDF2: target_2 = A u_g - B u_k + D h Q, c_2 = D h
+        r = solve(r1.T1, A * r1.u1 - B * u_k + D * hQ, D * h);
+        const double g_1 = hQ - h * r.net1 / p.rho;  // h g(u_k+1)
+        accepted = r.status == ImplicitEnergyStatus::converged && (g_k == 0.0 || g_k * g_1 > 0.0);
+      }
+      if (!accepted) ++out.fallbacks;
+    }
+    if (!accepted) {
+      r = solve(T_k, u_k + hQ, h);  // eq. 5.1 (backward Euler)
+      note(r.status);
+    }
+    T_k = r.T1;
+    u_k = r.u1;
+    net_k = r.net1;
+    have_net = true;
   }
+  out.T1 = T_k;
+  out.u1 = u_k;
+  out.net1 = net_k;
   out.substeps = n_sub;
   return out;
 }

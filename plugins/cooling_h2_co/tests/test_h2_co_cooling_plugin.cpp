@@ -68,9 +68,12 @@ TEST_CASE("h2_co: every parameter has a doc and a default", "[cooling][plugin]")
 TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 yr -> 62.80 K)",
           "[cooling][plugin][anchor]") {
   // the anchor is one eq.-5.1 solve of the whole step with the paper's stop rule (62.804 K; the
-  // step-relative default gives 62.808 K against the exact root 62.807 K, next test case)
+  // step-relative default gives 62.808 K against the exact root 62.807 K, next test case): the
+  // paper mode, scheme backward_euler without sub-cycling
   plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe(),
-                                              {{"substep_cooling_times", 0.0}, {"stop_rule", std::string("paper")}}),
+                                              {{"scheme", std::string("backward_euler")},
+                                               {"substep_cooling_times", 0.0},
+                                               {"stop_rule", std::string("paper")}}),
                                context());
   Cloud c(1000, 70.0);
   cooling.setup(c.s);
@@ -86,6 +89,8 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
   CHECK(c.s.metric(plugins::H2CoCooling::metric_unconverged) == 0.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_mean) == 1.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_max) == 1.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_solves_mean) == 1.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_fallbacks) == 0.0);
   // the radiated energy per unit mass (what the core books into e_rad) is dt Lambda(T1)/rho to
   // the eq. 5.2 residual (|f| < 1e-3 u)
   const double e = c.s.units.specific_energy_erg_g;
@@ -99,7 +104,9 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
 
 TEST_CASE("h2_co: the start temperature comes from u_start, not from the midpoint T", "[cooling][plugin]") {
   plugins::H2CoCooling cooling(
-      resolve_params(plugins::H2CoCooling::describe(), {{"substep_cooling_times", 0.0}}), context());
+      resolve_params(plugins::H2CoCooling::describe(),
+                     {{"scheme", std::string("backward_euler")}, {"substep_cooling_times", 0.0}}),
+      context());
   Cloud c(8, 70.0);
   cooling.setup(c.s);
   for (auto& T : c.s.particles.T) T = 300.0;  // as if eos.update had run on a predicted u
@@ -107,21 +114,25 @@ TEST_CASE("h2_co: the start temperature comes from u_start, not from the midpoin
   CHECK(c.s.particles.T[3] == Approx(62.807).margin(0.005));  // exact root of eq. 5.1
 }
 
-TEST_CASE("h2_co: the default sub-cycles eq. 5.1 and follows du/dt = -Lambda/rho", "[cooling][plugin][subcycling]") {
-  // defaults: step_relative, substep_cooling_times = 0.008, max_substeps = 256. A 1e5 yr step at
-  // 70 K (t_cool = 4.6475e5 yr) is split into ceil(1e5 / (0.008 * 4.6475e5)) = 27 sub-steps.
+TEST_CASE("h2_co: the default (TR-BDF2 sub-steps) follows du/dt = -Lambda/rho", "[cooling][plugin][subcycling]") {
+  // defaults: tr_bdf2, step_relative, substep_cooling_times = 0.2, max_substeps = 256. A 1e5 yr
+  // step at 70 K (t_cool = 4.6475e5 yr) is split into ceil(1e5 / (0.2 * 4.6475e5)) = 2 sub-steps
+  // of two solves each.
   plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
   Cloud c(64, 70.0);
   cooling.setup(c.s);
   const double dt = 1e5 * constants::year / c.s.units.time_s;
   cooling.energy_update(c.s, dt);
-  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_mean) == 27.0);
-  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_max) == 27.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_mean) == 2.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_max) == 2.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_solves_mean) == 4.0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_fallbacks) == 0.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_mean) <= 8.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_unconverged) == 0.0);
   // RK4 of dT/dt = -(Lambda/rho) / (du/dT) through the same EOS and table, 2000 steps (converged
-  // far below the bound): backward Euler sub-steps of 0.008 t_cool lag it by ~0.1%; 0.5% bounds
-  // that, while the single solve (62.80 K) is 2.3% off and fails.
+  // far below the bound): two TR-BDF2 sub-steps of 0.11 t_cool give 61.249 K against 61.316 K
+  // (-0.11%, which includes the stop test's 1e-3 of each solve's change); 0.5% bounds that, while
+  // the single eq.-5.1 solve (62.80 K) is 2.4% off and fails.
   const double rho = 8.077e-23, e = c.s.units.specific_energy_erg_g, rho_code = c.s.particles.rho[0];
   const double n_tot = rho * 0.75 / constants::m_H;
   auto rhs = [&](double T) {
@@ -169,6 +180,11 @@ TEST_CASE("h2_co: dt_limit is off by default and a fraction of t_cool when asked
       resolve_params(plugins::H2CoCooling::describe(), {{"dt_cooling_factor", 0.5}}), context());
   // t_cool(70 K) = 4.65e5 yr at the standard cloud (molecular.md 4.2: 4.6e5)
   CHECK(on.dt_limit(c.s) * c.s.units.time_s / constants::year == Approx(0.5 * 4.6475e5).epsilon(1e-3));
+  // the Cooling role's cooling_time(T, rho, u): the same rho u / |Lambda - Gamma|, code units
+  const Particles& p = c.s.particles;
+  CHECK(off.cooling_time(c.s, 70.0, p.rho[0], p.u[0]) * c.s.units.time_s / constants::year ==
+        Approx(4.6475e5).epsilon(1e-3));
+  CHECK(std::isinf(off.cooling_time(c.s, 4.0, p.rho[0], p.u[0])));  // Lambda = 0 at and below 5 K
 }
 
 TEST_CASE("h2_co: tabulate gives Lambda(n_tot, T) in cgs", "[cooling][plugin]") {

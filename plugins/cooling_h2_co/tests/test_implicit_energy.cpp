@@ -262,19 +262,22 @@ TEST_CASE("sub-step count: ceil(dt / (k t_cool)), capped, 1 when off", "[implici
   CHECK(substep_count(100.0, 1.0, s) == 1);
 }
 
-TEST_CASE("sub-cycling: off is the single eq. 5.1 solve; on, n solves with Q held constant",
+TEST_CASE("backward_euler sub-cycling: off is the single eq. 5.1 solve; on, n solves with Q held constant",
           "[implicit][subcycling]") {
   const Parcel p = parcel(36.21);
   const double dt = 1e6 * year;  // ~2.2 t_cool at 70 K
   SubcyclingOptions off;
+  off.scheme = CoolingScheme::backward_euler;  // paper mode
   off.substep_cooling_times = 0.0;
   const auto single = step(p, 70.0, dt, 0.0);
   const auto r_off = subcycled(p, 70.0, dt, 0.0, off);
   CHECK(r_off.substeps == 1);
+  CHECK(r_off.solves == 1);
   CHECK(r_off.T1 == single.T1);
   CHECK(r_off.evaluations == single.evaluations);
   // on: n = ceil(dt / (0.25 t_cool)), the same as n manual eq.-5.1 solves of dt/n
   SubcyclingOptions on;
+  on.scheme = CoolingScheme::backward_euler;
   on.substep_cooling_times = 0.25;
   on.max_substeps = 256;
   const double Q = 0.3 * p.u(70.0) / dt;  // some heating too
@@ -309,4 +312,164 @@ TEST_CASE("sub-cycling: off is the single eq. 5.1 solve; on, n solves with Q hel
   const auto cold = subcycled(p, 4.0, dt, 0.0, on);
   CHECK(cold.substeps == 1);
   CHECK(cold.T1 == Approx(4.0).epsilon(1e-9));
+}
+
+// ---------------------------------------------------------------------------------------------
+// TR-BDF2 on a linear cooling law with a known exact solution. u(T) = c_v T and
+// (Lambda - Gamma)(n, T) = rho u(T) / tau_c, so du/dt = Q - u/tau_c: u(t) = Q tau_c +
+// (u0 - Q tau_c) exp(-t/tau_c). f is linear in T, so each solve is exact after one secant
+// step (to round-off with relative_tolerance 1e-12): what is measured is the scheme alone.
+namespace {
+
+constexpr double c_v = 1.0e8;     // erg/g/K
+constexpr double tau_c = 1.0e13;  // s
+constexpr double rho_lin = 1e-22; // g/cm^3
+
+struct LinearLaw {
+  double u(double T) const { return c_v * T; }
+  double net(double, double T) const { return rho_lin * u(T) / tau_c; }
+};
+
+ImplicitEnergyOptions exact_solves() {
+  ImplicitEnergyOptions o;
+  o.relative_tolerance = 1e-12;
+  o.T_floor = 1e-10;  // far below anything the linear law reaches here
+  o.T_ceiling = 1e10;
+  return o;
+}
+
+SubcycledEnergyResult linear_step(double T0, double dt, double Q, int substeps,
+                                  CoolingScheme scheme = CoolingScheme::tr_bdf2) {
+  const LinearLaw law;
+  ImplicitEnergyStep st;
+  st.T0 = T0;
+  st.u_start = law.u(T0);
+  st.heating = dt * Q;
+  st.dt = dt;
+  st.rho = rho_lin;
+  st.n = 1.0;
+  SubcyclingOptions s;
+  s.scheme = scheme;
+  s.max_substeps = 100000;
+  // t_cool = rho u0 / |net(T0)| = tau_c (Q does not enter): k = dt/(N tau_c) gives N sub-steps;
+  // the factor 1 + 1e-12 keeps ceil() from rounding up to N + 1
+  s.substep_cooling_times = substeps > 1 ? dt / (substeps * tau_c) * (1 + 1e-12) : 0.0;
+  const auto r = integrate_energy(st, [&](double T) { return law.u(T); },
+                                  [&](double n, double T) { return law.net(n, T); }, exact_solves(), s);
+  REQUIRE(r.substeps == std::max(1, substeps));
+  return r;
+}
+
+double exact_linear(double u0, double t, double Q) {
+  return Q * tau_c + (u0 - Q * tau_c) * std::exp(-t / tau_c);
+}
+
+// The linear TR-BDF2 amplification factor, u1 - u_eq = R(z) (u0 - u_eq), z = h/tau_c.
+double tr_bdf2_R(double z) {
+  const double g = 2.0 - std::sqrt(2.0);
+  const double A = 1.0 / (g * (2 - g)), B = (1 - g) * (1 - g) / (g * (2 - g)), D = (1 - g) / (2 - g);
+  return (A * (1 - g * z / 2) / (1 + g * z / 2) - B) / (1 + D * z);
+}
+
+}  // namespace
+
+TEST_CASE("TR-BDF2: one step on the linear law is the textbook scheme (with Q)", "[implicit][tr_bdf2]") {
+  // The stage targets and c's (implicit_energy.hpp) must give exactly the linear TR-BDF2 map,
+  // including the way Q enters: u_eq = Q tau_c is a fixed point and u0 - u_eq is multiplied by
+  // R(z). 1e-10 relative: the solves are exact to ~1e-12 and the check has no other error.
+  const double T0 = 100.0, u0 = c_v * T0;
+  for (double z : {0.01, 0.3, 1.0, 2.0}) {
+    for (double Q : {0.0, 0.3 * u0 / tau_c, -0.2 * u0 / tau_c}) {
+      if (Q < 0.0 && z > 1.0) continue;  // the exact u would reach 0 (u_eq < 0): not a physical state
+      const double h = z * tau_c, u_eq = Q * tau_c;
+      const auto r = linear_step(T0, h, Q, 1);
+      INFO("z = " << z << ", Q tau/u0 = " << Q * tau_c / u0);
+      CHECK(r.solves == 2);
+      CHECK(r.fallbacks == 0);
+      CHECK(r.u1 == Approx(u_eq + tr_bdf2_R(z) * (u0 - u_eq)).epsilon(1e-10));
+    }
+  }
+  // and a state at the equilibrium stays there
+  const auto eq = linear_step(T0, 5.0 * tau_c, u0 / tau_c, 1);
+  CHECK(eq.u1 == Approx(u0).epsilon(1e-12));
+}
+
+TEST_CASE("TR-BDF2: second-order convergence against the exact solution", "[implicit][tr_bdf2]") {
+  // du/dt = Q - u/tau_c over t = tau_c with N = 2, 4, 8, 16, 32 sub-steps. The global error of a
+  // second-order method falls by 4 per halving; the local (one-step) error by 8. Asymptotic
+  // ratios are approached from z = 0.5 down; we accept 3.8-4.2 (global, N >= 4) and 7.5-8.5
+  // (local, h = 0.1 ... 0.0125 tau_c), where round-off (1e-12 relative) is still 1e-5 of the error.
+  // Backward Euler for contrast: 2 per halving (1.9-2.1 beyond N = 8).
+  const double T0 = 100.0, u0 = c_v * T0, Q = 0.3 * u0 / tau_c, t = tau_c;
+  const double exact = exact_linear(u0, t, Q);
+  std::vector<double> e_tr, e_be;
+  for (int N : {2, 4, 8, 16, 32}) {
+    e_tr.push_back(std::abs(linear_step(T0, t, Q, N).u1 - exact) / u0);
+    e_be.push_back(std::abs(linear_step(T0, t, Q, N, CoolingScheme::backward_euler).u1 - exact) / u0);
+  }
+  WARN("linear law, global relative error at t = tau, N = 2..32: TR-BDF2 " << e_tr[0] << ", " << e_tr[1] << ", "
+       << e_tr[2] << ", " << e_tr[3] << ", " << e_tr[4] << "; backward Euler " << e_be[0] << ", " << e_be[1]
+       << ", " << e_be[2] << ", " << e_be[3] << ", " << e_be[4]);
+  for (std::size_t i = 1; i + 1 < e_tr.size(); ++i) CHECK(e_tr[i] / e_tr[i + 1] == Approx(4.0).margin(0.2));
+  for (std::size_t i = 2; i + 1 < e_be.size(); ++i) CHECK(e_be[i] / e_be[i + 1] == Approx(2.0).margin(0.1));
+  std::vector<double> local;
+  for (double z : {0.1, 0.05, 0.025, 0.0125})
+    local.push_back(std::abs(linear_step(T0, z * tau_c, Q, 1).u1 - exact_linear(u0, z * tau_c, Q)) / u0);
+  for (std::size_t i = 0; i + 1 < local.size(); ++i) CHECK(local[i] / local[i + 1] == Approx(8.0).margin(0.5));
+}
+
+TEST_CASE("TR-BDF2: L-stable and monotone for very stiff steps (guard to eq. 5.1)", "[implicit][tr_bdf2]") {
+  const double T0 = 100.0, u0 = c_v * T0;
+  // z = 2: R(z) = 0.037 > 0, TR-BDF2 accepted
+  const auto mild = linear_step(T0, 2.0 * tau_c, 0.0, 1);
+  CHECK(mild.fallbacks == 0);
+  CHECK(mild.u1 > 0.0);
+  // z = 3 > 1 + sqrt(2): R(z) = -0.069 would cross the equilibrium u = 0; the guard redoes the
+  // sub-step as backward Euler: u0/(1 + z)
+  CHECK(tr_bdf2_R(3.0) < 0.0);
+  const auto crossing = linear_step(T0, 3.0 * tau_c, 0.0, 1);
+  CHECK(crossing.fallbacks == 1);
+  CHECK(crossing.solves == 3);
+  CHECK(crossing.u1 == Approx(u0 / 4.0).epsilon(1e-10));
+  // z = 1e6: the trapezoidal stage has target_1 < 0 (floored); backward Euler gives u0/(1 + z):
+  // u1 -> 0+ as z -> inf (L-stability), never negative
+  const auto stiff = linear_step(T0, 1e6 * tau_c, 0.0, 1);
+  CHECK(stiff.fallbacks == 1);
+  CHECK(stiff.status == ImplicitEnergyStatus::converged);
+  CHECK(stiff.u1 == Approx(u0 / (1.0 + 1e6)).epsilon(1e-9));
+  // with heating the equilibrium u_eq = Q tau_c is approached from below without overshoot
+  const double Q = 2.0 * u0 / tau_c;
+  for (double z : {0.5, 3.0, 30.0, 1e4}) {
+    const auto r = linear_step(T0, z * tau_c, Q, 1);
+    INFO("z = " << z);
+    CHECK(r.u1 > u0);
+    CHECK(r.u1 <= Q * tau_c * (1 + 1e-12));
+  }
+}
+
+TEST_CASE("TR-BDF2: the heat added over the step is exactly dt Q (energy accounting)", "[implicit][tr_bdf2]") {
+  // The core books e_rad = u_start + dt Q - u1. With no cooling (T < 5 K, Lambda = 0) u1 must be
+  // u_start + dt Q whatever the sub-steps, through the nonlinear molecular u(T): stage weights
+  // gamma A + D = 1. 1e-9 relative: the solves' stop test at relative_tolerance 1e-12.
+  const Parcel p = parcel(36.21);
+  const double T0 = 2.0, dt = 1e5 * year, Q = 1.0 * p.u(T0) / dt;  // ends below 5 K
+  ImplicitEnergyOptions o = exact_solves();
+  o.T_floor = 1.0;
+  for (double k : {0.0, 1e-3}) {
+    SubcyclingOptions s;
+    s.substep_cooling_times = k;
+    const auto r = integrate_energy(whole_step(p, T0, dt, Q), [&](double T) { return p.u(T); },
+                                    [&](double n, double T) { return p.net_cooling(n, T); }, o, s);
+    CHECK(r.T1 < 5.0);
+    CHECK(r.u1 == Approx(p.u(T0) + dt * Q).epsilon(1e-9));
+  }
+  // With cooling: radiated = u_start + dt Q - u1 = dt * (weighted mean of Lambda/rho) > 0, and
+  // between dt Lambda(T1)/rho and dt Lambda(T0)/rho for a monotone cooling (Lambda rises with T)
+  const double dt2 = 2e5 * year, Q2 = 0.2 * p.u(70.0) / dt2;
+  const auto r = integrate_energy(whole_step(p, 70.0, dt2, Q2), [&](double T) { return p.u(T); },
+                                  [&](double n, double T) { return p.net_cooling(n, T); }, o, SubcyclingOptions{});
+  const double radiated = p.u(70.0) + dt2 * Q2 - r.u1;
+  CHECK(r.T1 < 70.0);
+  CHECK(radiated > dt2 * p.net_cooling(p.n, r.T1) / p.rho);
+  CHECK(radiated < dt2 * p.net_cooling(p.n, 70.0) / p.rho);
 }
