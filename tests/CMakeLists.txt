@@ -22,3 +22,7 @@ endif()
 add_test(NAME snapshot_h5py
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/unit/python/check_snapshot_h5py.py --test-core $<TARGET_FILE:test_core>)
 set_tests_properties(snapshot_h5py PROPERTIES LABELS "unit;python")
+
+# The analysis scripts in share/scripts on synthetic snapshots.
+add_test(NAME analysis_scripts COMMAND /usr/bin/python3 -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis)
+set_tests_properties(analysis_scripts PROPERTIES LABELS "unit;python" TIMEOUT 300)

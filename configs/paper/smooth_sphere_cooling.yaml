@@ -1,0 +1,15 @@
+# ML91 sec. 10.3, Figs. 8 (lower), 9, 10, 11, 12: the standard cloud with cooling: strong cooling along the axis by tau = 1.24, shocks above and below the disk, a ring at tau = 3.13, Omega ~ 1/r beyond 0.25.
+# Run:  cloudfall run configs/paper/smooth_sphere_cooling.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
+run:     {end_time: 3.13, seed: 1991}
+units:   {mass: 1.0e4 Msun, length: 12.6 pc}
+output:  {dir: out/paper/smooth_sphere_cooling, snapshot_interval: 0.1, log_interval_steps: 1}
+initial_conditions: {plugin: sphere, particles: 12912, temperature: 70 K, v_equator: 2.2 km/s, lattice_offset: [0.375, 0.25, 0]}
+eos: {plugin: molecular}
+cooling: {plugin: h2_co}
+hydro:   {plugin: sph, smoothing: global, neighbours: 50, alpha: 1.0, beta: 2.0, conduction: 0.25}
+gravity: {plugin: multigrid, cells: 80000}
+integrator: {plugin: predictor_corrector}
+diagnostics:
+  - {plugin: ml91_stability, gamma: 1.4, mu: 2.33}
+  - {plugin: jeans_monitor, neighbours: 50}

@@ -1,0 +1,14 @@
+# ML91 sec. 10.2, Fig. 5 (lower): random sphere, alpha*beta = 0.14: a thicker disk, no ring (tau = 3.04).
+# Run:  cloudfall run configs/paper/sphere_isothermal_ab0.14.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
+run:     {end_time: 3.04, seed: 1991}
+units:   {mass: 1.0e4 Msun, length: 12.6 pc}
+output:  {dir: out/paper/sphere_isothermal_ab0.14, snapshot_interval: 0.2, log_interval_steps: 1}
+initial_conditions: {plugin: random_sphere, particles: 6912, temperature: 117 K, v_equator: 1.7 km/s, seed: 47}
+eos: {plugin: isothermal, temperature: 117 K, mu: 2.33}
+hydro:   {plugin: sph, smoothing: global, neighbours: 50, alpha: 1.0, beta: 2.0, conduction: 0.25}
+gravity: {plugin: multigrid, cells: 80000}
+integrator: {plugin: predictor_corrector}
+diagnostics:
+  - {plugin: ml91_stability, gamma: 1.4, mu: 2.33}
+  - {plugin: jeans_monitor, neighbours: 50}
