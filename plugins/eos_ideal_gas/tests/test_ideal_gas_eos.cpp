@@ -1,0 +1,67 @@
+// The ideal-gas EOS: P = (gamma - 1) rho u, c^2 = gamma P / rho, T = (gamma - 1) mu u / R0.
+#include <catch2/catch.hpp>
+#include <cloudfall/errors.hpp>
+#include <cloudfall/state.hpp>
+#include <cmath>
+#include <limits>
+
+#include "ideal_gas_eos.hpp"
+
+using namespace cloudfall;
+using cloudfall::plugins::IdealGasEos;
+
+namespace {
+UnitSystem cloud_units() { return UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec); }
+}  // namespace
+
+TEST_CASE("ideal_gas: pressure and sound speed and temperature", "[eos][ideal_gas]") {
+  State s;
+  s.units = cloud_units();
+  Particles& p = s.particles;
+  p.resize(2);
+  p.rho = {1.0, 2.0};
+  p.u = {0.5, 0.1};  // code units (a Sod-like test)
+  IdealGasEos eos(1.4, 2.33, s.units);
+  eos.initialise(s);
+  eos.update(s);
+  for (std::size_t i = 0; i < 2; ++i) {
+    // Pure arithmetic on the same numbers: 1e-15.
+    CHECK(p.P[i] == Approx(0.4 * p.rho[i] * p.u[i]).epsilon(1e-15));
+    CHECK(p.cs[i] == Approx(std::sqrt(1.4 * p.P[i] / p.rho[i])).epsilon(1e-15));
+    // T by the cgs route: (gamma - 1) mu m_H u_cgs / k.
+    const double T = 0.4 * 2.33 * constants::m_H * p.u[i] * s.units.specific_energy_erg_g / constants::k_B;
+    CHECK(p.T[i] == Approx(T).epsilon(1e-13));
+  }
+}
+
+TEST_CASE("ideal_gas: u from T where u is not given and u_of_T inverts T_of_u", "[eos][ideal_gas]") {
+  State s;
+  s.units = cloud_units();
+  Particles& p = s.particles;
+  p.resize(1);
+  p.rho[0] = 1.0;
+  p.T[0] = 70.0;
+  p.u[0] = std::numeric_limits<double>::quiet_NaN();
+  IdealGasEos eos(5.0 / 3.0, 2.33, s.units);
+  eos.initialise(s);
+  // u = zeta T / (gamma - 1) = 1.5 zeta T for gamma = 5/3; zeta(70 K) = 0.0726 (physics.md sec. 6, 3 figures).
+  CHECK(p.u[0] == Approx(1.5 * 0.0726).epsilon(1e-3));
+  CHECK(p.T[0] == 70.0);
+  eos.update(s);
+  CHECK(p.T[0] == Approx(70.0).epsilon(1e-14));  // round trip through u: a few ulps
+  CHECK(eos.T_of_u(eos.u_of_T(33.0, 1.0), 1.0) == Approx(33.0).epsilon(1e-15));
+  CHECK(eos.evolves_energy());
+  CHECK(eos.mean_molecular_weight(10, 1) == 2.33);
+  p.u[0] = std::numeric_limits<double>::quiet_NaN();
+  p.T[0] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(eos.initialise(s), Error);
+}
+
+TEST_CASE("ideal_gas: tabulate gives cgs values", "[eos][ideal_gas]") {
+  IdealGasEos eos(5.0 / 3.0, 2.33, cloud_units());
+  const Table t = eos.tabulate({{1e-21}, {100.0}});
+  REQUIRE(t.rows.size() == 1);
+  const double u = 1.5 * constants::k_B * 100.0 / (2.33 * constants::m_H);
+  CHECK(t.rows[0][2] == Approx(u).epsilon(1e-12));
+  CHECK(t.rows[0][3] == Approx(1e-21 * u / 1.5).epsilon(1e-12));
+}

@@ -1,0 +1,38 @@
+// The `isothermal` equation of state: P = rho c^2, c^2 = R0 T / mu (ML91 eq. 9.2: P = rho zeta).
+// u is not evolved; it is kept at u = (3/2) c^2 (a monatomic ideal gas at T) so that the thermal
+// energy in the diagnostics is that of the gas at its temperature.
+#pragma once
+
+#include <cloudfall/params.hpp>
+#include <cloudfall/roles/eos.hpp>
+#include <optional>
+
+namespace cloudfall::plugins {
+
+class IsothermalEos final : public Eos {
+ public:
+  static ParamSpec describe();
+  IsothermalEos(const Params& p, const RunContext& ctx);
+  // temperature: one T for all particles [K], or none for each particle's initial T.
+  IsothermalEos(std::optional<double> temperature, double mu, const UnitSystem& units);
+
+  bool evolves_energy() const override { return false; }
+  void initialise(State& s) override;
+  void update(State& s) override;
+  double u_of_T(double T, double rho) const override;
+  double T_of_u(double u, double rho) const override;
+  double mean_molecular_weight(double, double) const override { return mu_; }
+  std::vector<TableAxis> tabulate_axes() const override;
+  Table tabulate(const std::vector<std::vector<double>>& axes) const override;
+
+  // c^2 per kelvin in code units: R0 / (mu * GM/R).
+  double zeta_per_kelvin() const { return zeta_; }
+
+ private:
+  std::optional<double> temperature_;
+  double mu_;
+  double zeta_;
+  UnitSystem units_;
+};
+
+}  // namespace cloudfall::plugins

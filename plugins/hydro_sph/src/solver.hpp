@@ -1,0 +1,88 @@
+// The SPH physics of ML91 sec. 2: density (eq. 2.3), momentum (eq. 2.2), energy (eq. 2.7),
+// viscosity (eqs. 2.4-2.5), conduction (eqs. 2.9-2.10), smoothing lengths and the time step.
+// Independent of the plugin machinery so that tests and the benchmark drive it directly.
+//
+// Hot loops run over particles sorted by cell (CellList): inputs are gathered into contiguous
+// scratch arrays once per stage, each particle i sums over its neighbours in a fixed order
+// (gather), results are written back to the particle store at i's original index.
+#pragma once
+
+#include <cloudfall/neighbours.hpp>
+#include <cloudfall/state.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "kernel.hpp"
+#include "settings.hpp"
+
+namespace cloudfall::sph {
+
+struct DensityReport {
+  double h = 0;                 // global h (global mode) or median h (adaptive)
+  double neighbours_median = 0; // median neighbour count (self included, within 2 h_i)
+  double neighbours_min = 0, neighbours_max = 0;
+  long long unconverged = 0;    // adaptive: particles whose h iteration did not converge
+  long long iterations_max = 0; // adaptive: most iterations any particle needed
+};
+
+class Solver {
+ public:
+  explicit Solver(const Settings& s);
+
+  // Fills rho and h (and Omega internally) at the current positions.
+  void density(State& s);
+  // Reads P, cs (from the EOS), adds the hydro acceleration to a, sets dudt. Needs density() first
+  // at the same positions.
+  void forces(State& s);
+  // Courant-with-viscosity and force criteria (physics.md sec. 2).
+  double dt_limit(const State& s) const;
+
+  const DensityReport& report() const { return report_; }
+  const Settings& settings() const { return settings_; }
+  const CellList& cells() const { return cells_; }
+  double global_h() const { return h_global_; }
+  // Omega_i of the grad-h terms (1 in global mode), in the cells' sorted order.
+  const std::vector<double>& sorted_omega() const { return omega_; }
+  // Bytes held by the solver's scratch (cell list included).
+  std::size_t bytes() const;
+
+ private:
+  // smoothing.cpp
+  double select_global_h(const Particles& p, double h_guess);
+  double initial_h_estimate(const Particles& p) const;
+  void adaptive_density(State& s);
+  // density.cpp
+  void global_density(State& s);
+  void build_cells(const Particles& p, double cell_size);
+  void check_periodic_radius(const Particles& p, double radius) const;
+  // forces.cpp
+  template <bool Adaptive>
+  void force_loop(State& s);
+
+  Settings settings_;
+  CubicSpline kernel_;
+  CellList cells_;
+  double h_global_ = 0;
+  DensityReport report_;
+
+  // Sorted scratch (index k of cells_.order()).
+  std::vector<double> m_, h_, rho_, omega_;
+  std::vector<double> vx_, vy_, vz_, P_, cs_, u_;
+  std::vector<std::uint32_t> count_;
+  std::vector<double> mu_max_;  // original order: max_j |mu_ij| of the last forces()
+  std::vector<double> work_;    // per-sample / per-particle scratch
+  std::vector<NeighbourBuffer> buffers_;  // one per OpenMP thread
+  void prepare_buffers();
+  NeighbourBuffer& buffer();
+};
+
+// Cells are half the search radius wide: a query scans at most 5^3 cells of volume (r/2)^3, 3.7 times
+// the kernel's sphere, instead of 3^3 cells of r^3 (6.4 times).
+inline constexpr double kCellsPerRadius = 2.0;
+// Global mode: the cells are built for a radius 2 h_previous * kSearchMargin, so that the new h
+// (within 20% of the last) is found in the same 5^3 cells. The 1e-9 keeps the ratio radius/width
+// safely below 2 in floating point.
+inline constexpr double kSearchMargin = 1.2;
+inline constexpr double kCellSlack = 1.0 + 1e-9;
+
+}  // namespace cloudfall::sph

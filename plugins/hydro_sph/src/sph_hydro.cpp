@@ -1,0 +1,95 @@
+// The `sph` hydro module: ML91 sec. 2 (physics.md sec. 2), built on the core's CellList.
+#include <cloudfall/plugin.hpp>
+#include <cloudfall/roles/hydro.hpp>
+#include <sstream>
+
+#include "solver.hpp"
+
+namespace cloudfall::plugins {
+
+class SphHydro final : public Hydro {
+ public:
+  static ParamSpec describe() {
+    ParamSpec s("sph", "smoothed particle hydrodynamics of Monaghan & Lattanzio (1991) sec. 2");
+    s.optional<std::string>("smoothing", "global",
+                            "global: one h for all, reset every step to the target median neighbour count "
+                            "(the paper); adaptive: h_i = eta (m_i/rho_i)^(1/d) with grad-h terms")
+        .choices({"global", "adaptive"});
+    s.optional<long long>("neighbours", 50,
+                          "target neighbour count within 2h, self included (median in global mode)")
+        .range(2, 10000);
+    s.optional<double>("alpha", 1.0, "linear artificial-viscosity coefficient alpha (eq. 2.4)").min(0.0);
+    s.optional<double>("beta", 2.0, "quadratic artificial-viscosity coefficient beta (eq. 2.4)").min(0.0);
+    s.optional<double>("eta2", 0.01, "eta^2 / h^2 in mu_ij and the conduction term (eq. 2.5)")
+        .min_exclusive(0.0);
+    s.optional<double>("conduction", 0.25,
+                       "thermal-conduction coefficient g of eq. 2.10 (0 = off; 0.5 above Mach 10)")
+        .min(0.0);
+    s.optional<double>("courant", 0.3, "Courant coefficient with viscosity (Monaghan 1989)")
+        .min_exclusive(0.0)
+        .max(1.0);
+    s.optional<double>("force_factor", 0.25, "coefficient of the force criterion (h/|a|)^(1/2)")
+        .min_exclusive(0.0)
+        .max(1.0);
+    s.optional<long long>("dimensions", 3, "number of spatial dimensions (kernel normalisation, axes used)")
+        .range(1, 3);
+    s.optional<double>("h_tolerance", 1e-6, "adaptive mode: relative change of h_i that ends its iteration")
+        .min_exclusive(0.0)
+        .max(0.1);
+    return s;
+  }
+
+  SphHydro(const Params& p, const RunContext&) : solver_(settings_from(p)) {}
+
+  void setup(State& s) override {
+    s.declare_metric("sph.h", "smoothing length (global h, or median h_i in adaptive mode), code units");
+    s.declare_metric("sph.neighbours_median", "median neighbour count within 2h (self included)");
+    s.declare_metric("sph.neighbours_min", "fewest neighbours of any particle");
+    s.declare_metric("sph.neighbours_max", "most neighbours of any particle");
+    if (solver_.settings().smoothing == sph::Smoothing::Adaptive)
+      s.declare_metric("sph.h_unconverged", "particles whose h iteration did not converge");
+  }
+
+  void density(State& s) override {
+    solver_.density(s);
+    const sph::DensityReport& r = solver_.report();
+    s.set_metric("sph.h", r.h);
+    s.set_metric("sph.neighbours_median", r.neighbours_median);
+    s.set_metric("sph.neighbours_min", r.neighbours_min);
+    s.set_metric("sph.neighbours_max", r.neighbours_max);
+    if (solver_.settings().smoothing == sph::Smoothing::Adaptive) {
+      s.set_metric("sph.h_unconverged", static_cast<double>(r.unconverged));
+      if (r.unconverged > 0 && s.log) {
+        std::ostringstream msg;
+        msg << "sph: " << r.unconverged << " smoothing lengths did not converge in "
+            << solver_.settings().h_max_iterations << " iterations";
+        s.log->warn(msg.str());
+      }
+    }
+  }
+
+  void forces(State& s) override { solver_.forces(s); }
+  double dt_limit(const State& s) const override { return solver_.dt_limit(s); }
+
+ private:
+  static sph::Settings settings_from(const Params& p) {
+    sph::Settings s;
+    s.smoothing = p.get<std::string>("smoothing") == "adaptive" ? sph::Smoothing::Adaptive : sph::Smoothing::Global;
+    s.neighbours = static_cast<double>(p.get<long long>("neighbours"));
+    s.alpha = p.get<double>("alpha");
+    s.beta = p.get<double>("beta");
+    s.eta2 = p.get<double>("eta2");
+    s.conduction = p.get<double>("conduction");
+    s.courant = p.get<double>("courant");
+    s.force_factor = p.get<double>("force_factor");
+    s.dimensions = static_cast<int>(p.get<long long>("dimensions"));
+    s.h_tolerance = p.get<double>("h_tolerance");
+    return s;
+  }
+
+  sph::Solver solver_;
+};
+
+}  // namespace cloudfall::plugins
+
+CLOUDFALL_PLUGIN(cloudfall::plugins::SphHydro, "sph", "1.0.0")
