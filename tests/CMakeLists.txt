@@ -26,3 +26,7 @@ set_tests_properties(snapshot_h5py PROPERTIES LABELS "unit;python")
 # The analysis scripts in share/scripts on synthetic snapshots.
 add_test(NAME analysis_scripts COMMAND /usr/bin/python3 -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis)
 set_tests_properties(analysis_scripts PROPERTIES LABELS "unit;python" TIMEOUT 300)
+
+# Command-line behaviour of the cloudfall executable.
+add_test(NAME cli.tabulate COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/tabulate.cmake)
+set_tests_properties(cli.tabulate PROPERTIES LABELS "unit;cli")

@@ -265,12 +265,18 @@ Table H2CoCooling::tabulate(const std::vector<std::vector<double>>& axes) const 
   gas.X = X_;
   gas.Y = Y_;
   Table t;
-  t.columns = {"n_tot[cm^-3]", "T[K]", "y", "Lambda[erg/cm^3/s]", "co", "h2_h2", "h2_h", "heating_cr"};
+  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (molecular.md 2.7).
+  t.columns = {"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2", "lambda_h2_h", "heating_cr", "t_cool",
+               "y"};
   for (double n_tot : axes.at(0)) {
     for (double T : axes.at(1)) {
-      const double y = molecular::dissociation_fraction(T, n_tot * constants::m_H / X_, gas);
+      const double rho = n_tot * constants::m_H / X_;
+      const double y = molecular::dissociation_fraction(T, rho, gas);
       const cooling::CoolingRates r = table_.rates(n_tot, T, y);
-      t.rows.push_back({n_tot, T, y, r.total, r.co, r.h2_h2, r.h2_h, r.heating_cr});
+      const double net = std::abs(r.total - r.heating_cr);
+      const double t_cool = net > 0 ? rho * molecular::u_of_T(T, rho, gas) / net / constants::year
+                                    : std::numeric_limits<double>::infinity();
+      t.rows.push_back({n_tot, T, r.total, r.co, r.h2_h2, r.h2_h, r.heating_cr, t_cool, y});
     }
   }
   return t;

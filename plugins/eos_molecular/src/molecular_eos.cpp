@@ -141,12 +141,13 @@ std::vector<TableAxis> MolecularEos::tabulate_axes() const {
 
 Table MolecularEos::tabulate(const std::vector<std::vector<double>>& axes) const {
   Table t;
-  t.columns = {"rho[g/cm^3]", "T[K]",   "u[erg/g]", "P[dyn/cm^2]",     "cs[cm/s]",
-               "y",           "mu",     "gamma_u",  "Gamma_1",         "f_tot[K]"};
+  // cgs throughout: rho g/cm^3, T K, u erg/g, P dyn/cm^2, c_s cm/s; gamma_eff is the sound-speed
+  // index Gamma_1 = (d ln P / d ln rho) at constant entropy, gamma_u = 1 + P/(rho u), f_tot in K.
+  t.columns = {"rho", "T", "u", "P", "mu", "y", "gamma_eff", "c_s", "gamma_u", "f_tot"};
   for (double rho : axes.at(0)) {
     for (double T : axes.at(1)) {
       const molecular::MolecularState st = table_->state(T, rho);
-      t.rows.push_back({rho, T, st.u, st.P, st.c_s, st.y, st.mu, 1.0 + st.P / (rho * st.u), st.gamma,
+      t.rows.push_back({rho, T, st.u, st.P, st.mu, st.y, st.gamma, st.c_s, 1.0 + st.P / (rho * st.u),
                         molecular::f_tot(T, table_->gas().ortho_para)});
     }
   }
