@@ -150,6 +150,12 @@ void MultigridGravityModule::setup(State& s) {
   s.declare_metric("gravity.outliers", "particles coupled by direct summation instead of the grid");
   s.declare_metric("gravity.converged", "1 if both grids met the stopping rule in the last solve, else 0");
   s.declare_metric("gravity.seconds", "wall time of the last multigrid gravity evaluation [s]");
+  // The geometry of both boxes (share/scripts/cf_multigrid_boxes.py draws them over the particles).
+  for (const char* a : {"x", "y", "z"}) {
+    s.declare_metric(std::string("gravity.fine_") + a + "0", std::string("fine box origin, ") + a + " (code length)");
+    s.declare_metric(std::string("gravity.fine_n") + a, std::string("fine box vertices along ") + a);
+    s.declare_metric(std::string("gravity.coarse_") + a + "0", std::string("coarse cube origin, ") + a + " (code length)");
+  }
 }
 
 void MultigridGravityModule::accelerations(State& s) {
@@ -171,6 +177,15 @@ void MultigridGravityModule::accelerations(State& s) {
   s.set_metric("gravity.outliers", static_cast<double>(last_.outliers));
   s.set_metric("gravity.converged", last_.converged ? 1.0 : 0.0);
   s.set_metric("gravity.seconds", last_.t_total);
+  s.set_metric("gravity.fine_x0", last_.x0);
+  s.set_metric("gravity.fine_y0", last_.y0);
+  s.set_metric("gravity.fine_z0", last_.z0);
+  s.set_metric("gravity.fine_nx", last_.nx);
+  s.set_metric("gravity.fine_ny", last_.ny);
+  s.set_metric("gravity.fine_nz", last_.nz);
+  s.set_metric("gravity.coarse_x0", last_.cx0);
+  s.set_metric("gravity.coarse_y0", last_.cy0);
+  s.set_metric("gravity.coarse_z0", last_.cz0);
   if (!last_.converged) {
     ++unconverged_;
     if (s.log && unconverged_ <= 10)
