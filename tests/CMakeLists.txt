@@ -30,3 +30,10 @@ set_tests_properties(analysis_scripts PROPERTIES LABELS "unit;python" TIMEOUT 30
 # Command-line behaviour of the cloudfall executable.
 add_test(NAME cli.tabulate COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/tabulate.cmake)
 set_tests_properties(cli.tabulate PROPERTIES LABELS "unit;cli")
+add_test(NAME cli.check_every_config COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall>
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_configs.cmake)
+set_tests_properties(cli.check_every_config PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall>
+  -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_work -DFIXTURES=${PROJECT_BINARY_DIR}/tests/fixtures
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
+set_tests_properties(cli.bad_input PROPERTIES LABELS "unit;cli")
