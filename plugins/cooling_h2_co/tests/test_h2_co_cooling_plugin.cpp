@@ -11,7 +11,7 @@
 
 #include "h2_co_cooling.hpp"
 #include "molecular_eos.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::testing::resolve_params;

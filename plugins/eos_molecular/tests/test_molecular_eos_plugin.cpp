@@ -11,7 +11,7 @@
 
 #include "molecular_eos.hpp"
 #include "molecular_eos_physics.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::testing::resolve_params;

@@ -10,7 +10,7 @@
 #include "direct_gravity.hpp"
 #include "direct_sum.hpp"
 #include "softened_kernel.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::plugins::DirectGravity;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "lattice_ic.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::plugins::LatticeIC;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "maclaurin_disk_ic.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::plugins::MaclaurinDiskIC;

@@ -1,13 +1,13 @@
-// Resolve a module's parameters the way the core does for a YAML section: every default filled in, the
-// given values marked as given. (Test helper; the real resolution, with validation, is the core's.)
+// Test helpers for plugin authors: build a module's Params as the core would for a YAML section,
+// every default filled in and the given values marked as given (without the core's validation).
 #pragma once
-
-#include <cloudfall/params.hpp>
 
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "cloudfall/params.hpp"
 
 namespace cloudfall::testing {
 
