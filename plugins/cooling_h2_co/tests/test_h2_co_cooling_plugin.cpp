@@ -191,6 +191,10 @@ TEST_CASE("h2_co: tabulate gives Lambda(n_tot, T) in cgs", "[cooling][plugin]") 
   const plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
   const Table t = cooling.tabulate({{36.21, 100.0}, {70.0, 100.0}});
   REQUIRE(t.rows.size() == 4);
-  CHECK(t.rows[0][3] == Approx(3.382e-26).epsilon(2e-4));  // molecular.md sec. 5
-  CHECK(t.rows[3][3] == Approx(1.408e-24).epsilon(2e-4));
+  // The columns, in this order.
+  REQUIRE(t.columns == std::vector<std::string>{"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2",
+                                                "lambda_h2_h", "heating_cr", "t_cool", "y"});
+  CHECK(t.rows[0][2] == Approx(3.382e-26).epsilon(2e-4));  // molecular.md sec. 5
+  CHECK(t.rows[3][2] == Approx(1.408e-24).epsilon(2e-4));
+  CHECK(t.rows[0][7] == Approx(4.6e5).margin(0.05e5));  // t_cool at the initial state: molecular.md 4.2 quotes 4.6e5 yr
 }

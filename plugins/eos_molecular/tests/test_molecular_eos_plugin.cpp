@@ -100,6 +100,9 @@ TEST_CASE("molecular EOS: tabulate gives cgs rows", "[eos][plugin]") {
   const plugins::MolecularEos eos(resolve_params(plugins::MolecularEos::describe()), context());
   const Table t = eos.tabulate({{1e-22}, {70.0, 1000.0}});
   REQUIRE(t.rows.size() == 2);
+  REQUIRE(t.columns == std::vector<std::string>{"rho", "T", "u", "P", "mu", "y", "gamma_eff", "c_s", "gamma_u",
+                                                "f_tot"});
   CHECK(t.rows[0][2] == Approx(6.1378e9).epsilon(1e-5));  // u
-  CHECK(t.rows[0][7] == Approx(1.4116).margin(5e-5));      // gamma_u
+  CHECK(t.rows[0][8] == Approx(1.4116).margin(5e-5));      // gamma_u
+  CHECK(t.rows[0][4] == Approx(2.2857).margin(5e-5));      // mu, eq. 3.12 with X = 0.75
 }

@@ -1,4 +1,5 @@
-// `random_sphere`: the paper's randomly perturbed uniform sphere (ML91 eq. 8.1, §10.2).
+// `random_sphere`: the paper's randomly perturbed uniform sphere (ML91 eq. 8.1, §10.2), or the
+// ρ ∝ 1/r sphere of Evrard (1988).
 #pragma once
 
 #include <cloudfall/params.hpp>
@@ -15,12 +16,17 @@ class RandomSphereIC final : public InitialConditions {
   RandomSphereIC(const Params& params, const RunContext& context);
   void generate(ParticleBuilder& builder, const State& state) override;
 
-  // eq. 8.1 positions for `n` particles from `seed`, radius R, before the centre-of-mass shift.
-  static std::vector<Vec3> positions(std::size_t n, std::uint64_t seed, double radius);
+  enum class Profile { Uniform, InverseR };
+
+  // eq. 8.1 positions for `n` particles from `seed`, radius R, before the centre-of-mass shift; for
+  // Profile::InverseR the radius is r = R q1^(1/2) instead of R q1^(1/3).
+  static std::vector<Vec3> positions(std::size_t n, std::uint64_t seed, double radius,
+                                     Profile profile = Profile::Uniform);
 
  private:
   Params params_;
   double radius_, mass_, temperature_;
+  Profile profile_;
 };
 
 }  // namespace cloudfall::plugins

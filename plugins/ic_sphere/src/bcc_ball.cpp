@@ -63,4 +63,11 @@ BccBall bcc_ball_with_spacing(double spacing, double radius, const Vec3& offset)
   return ball;
 }
 
+void stretch_to_inverse_r(std::vector<Vec3>& points, double radius) {
+  for (Vec3& p : points) {
+    const double ru = p.norm();
+    if (ru > 0.0) p *= std::sqrt(ru / radius);  // r / r_u = (r_u / R)^(1/2)
+  }
+}
+
 }  // namespace cloudfall::sphere_ic

@@ -1,7 +1,9 @@
 #include "sphere_ic.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <string>
 
 #include "bcc_ball.hpp"
 #include "solid_body.hpp"
@@ -9,7 +11,8 @@
 namespace cloudfall::plugins {
 
 ParamSpec SphereIC::describe() {
-  ParamSpec s("sphere", "uniform sphere on a body-centred-cubic lattice cut at radius R (ML91 sec. 8)");
+  ParamSpec s("sphere", "sphere on a body-centred-cubic lattice cut at radius R (ML91 sec. 8), uniform or "
+                        "stretched radially to rho ~ 1/r");
   declare_common_ic_params(s, 12912);
   s.optional<double>("radius", 1.0, "radius R of the sphere").unit("code").min_exclusive(0.0);
   s.optional<double>("mass", 1.0, "total mass, shared equally by the particles").unit("code").min_exclusive(0.0);
@@ -18,6 +21,13 @@ ParamSpec SphereIC::describe() {
   s.optional<Vec3>("lattice_offset", Vec3(0, 0, 0),
                    "lattice shift in units of the spacing, each component in [0, 1); (0,0,0) puts a lattice point "
                    "at the centre; (0.375, 0.25, 0) reproduces the paper's 12,912 (README)");
+  s.optional<std::string>("profile", "uniform",
+                          "density profile: 'uniform' (the lattice as cut, ML91) or 'inverse_r' (rho ~ 1/r, Evrard "
+                          "1988: each point at r_u moved radially to R (r_u/R)^(3/2))")
+      .choices({"uniform", "inverse_r"});
+  s.optional_unset<double>("internal_energy", "specific internal energy of every particle (instead of temperature)")
+      .unit("code")
+      .min(0.0);
   return s;
 }
 
@@ -26,7 +36,10 @@ SphereIC::SphereIC(const Params& p, const RunContext&)
       radius_(p.get<double>("radius")),
       mass_(p.get<double>("mass")),
       temperature_(p.get<double>("temperature")),
-      offset_(p.get<Vec3>("lattice_offset")) {
+      offset_(p.get<Vec3>("lattice_offset")),
+      inverse_r_(p.get<std::string>("profile") == "inverse_r") {
+  if (p.given("internal_energy") && p.given("temperature"))
+    p.error("internal_energy", "give either internal_energy or temperature, not both");
   if (p.given("spacing") && p.given("particles"))
     p.error("spacing", "give either spacing or particles, not both");
   for (int d = 0; d < 3; ++d)
@@ -41,15 +54,21 @@ void SphereIC::generate(ParticleBuilder& builder, const State& state) {
                                 ? sphere_ic::bcc_ball_with_spacing(params_.get<double>("spacing"), radius_, offset_)
                                 : sphere_ic::bcc_ball_with_count(requested, radius_, offset_);
   if (ball.points.empty()) params_.error("spacing", "no lattice point lies within the radius");
+  // Stretched about the lattice's own centre (the ball's centre), then the centre of mass to the origin.
+  if (inverse_r_) sphere_ic::stretch_to_inverse_r(ball.points, radius_);
   ic::shift_to_centre_of_mass(ball.points);
   const double omega = rotation_omega(params_, state, radius_);
   const double m = mass_ / static_cast<double>(ball.points.size());
+  // Either T (the EOS turns it into u) or u (the EOS reports T).
+  const bool by_energy = params_.has("internal_energy");
+  const double T = by_energy ? std::numeric_limits<double>::quiet_NaN() : temperature_;
+  const double u = by_energy ? params_.get<double>("internal_energy") : std::numeric_limits<double>::quiet_NaN();
   builder.reserve(builder.count() + ball.points.size());
-  for (const Vec3& r : ball.points) builder.add(r, ic::solid_body_velocity(r, omega), m, temperature_);
+  for (const Vec3& r : ball.points) builder.add(r, ic::solid_body_velocity(r, omega), m, T, u);
   if (state.log) {
     std::ostringstream msg;
-    msg << "sphere: bcc lattice of spacing " << ball.spacing << " (code length) cut at radius " << radius_ << ": "
-        << ball.points.size() << " particles";
+    msg << "sphere: bcc lattice of spacing " << ball.spacing << " (code length) cut at radius " << radius_
+        << (inverse_r_ ? ", stretched radially to rho ~ 1/r" : "") << ": " << ball.points.size() << " particles";
     if (!params_.has("spacing")) msg << " (requested " << requested << ")";
     msg << ", particle mass " << m << ", omega " << omega;
     state.log->info(msg.str());

@@ -1,4 +1,5 @@
-// `sphere`: the paper's smooth cloud, a body-centred-cubic lattice cut to a ball (ML91 §8, §10.3).
+// `sphere`: the paper's smooth cloud, a body-centred-cubic lattice cut to a ball (ML91 §8, §10.3); or that
+// ball stretched radially to rho ~ 1/r (Evrard 1988).
 #pragma once
 
 #include <cloudfall/params.hpp>
@@ -16,6 +17,7 @@ class SphereIC final : public InitialConditions {
   Params params_;
   double radius_, mass_, temperature_;
   Vec3 offset_;
+  bool inverse_r_;
 };
 
 }  // namespace cloudfall::plugins

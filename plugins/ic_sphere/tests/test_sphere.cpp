@@ -138,3 +138,79 @@ TEST_CASE("sphere: given spacing - bad combinations are configuration errors", "
   CHECK_THROWS_AS(generate(bad, {{"lattice_offset", Vec3(0, 1.0, 0)}}), ConfigError);
   CHECK_THROWS_AS(generate(bad, {{"omega", 1.0}, {"v_equator", 1.0}}), ConfigError);
 }
+
+TEST_CASE("sphere: the inverse_r profile has M(<r) = r^2 to the stretched lattice's discreteness", "[ic_sphere]") {
+  // Evrard's N ~ 1e4 with the symmetric and the paper's offset lattice.
+  for (const Vec3& off : {Vec3(0, 0, 0), Vec3(0.375, 0.25, 0.0)}) {
+    Generated g;
+    generate(g, {{"particles", 10000LL}, {"lattice_offset", off}, {"profile", std::string("inverse_r")}});
+    const Particles& p = g.state.particles;
+    INFO("offset " << off.transpose() << ", N = " << p.size());
+    REQUIRE(std::abs(static_cast<double>(p.size()) - 10000.0) <= 48 + 0.005 * 10000);
+    CHECK(g.log.lines.back().find("stretched radially to rho ~ 1/r") != std::string::npos);
+    std::vector<double> r(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) r[i] = radius_of(p, i);
+    std::sort(r.begin(), r.end());
+    const double a = std::cbrt(2.0 * 4.0 * constants::pi / 3.0 / p.size());  // spacing of the uniform lattice
+    // The outermost shell lies in (R - a, R] before the stretch, so in ((R - a)^{3/2}, R] after it.
+    CHECK(r.back() <= 1.0 + 1e-12);
+    CHECK(r.back() > std::pow(1.0 - a, 1.5));
+    // The stretch r = r_u^{3/2} is monotone in radius, so the count inside r is the uniform ball's count inside
+    // r_u = r^{2/3}: M(<r) - r^2 = M_u(<r_u) - r_u^3, bounded as in the uniform test by the lattice surface term
+    // 3 r_u^2 (a/4) plus one shell (48/N), here at r_u = r^{2/3}. (The centre-of-mass shift is zero for o = 0
+    // and ~4e-4 for the offset lattice, second order in M(<r).) At N = 1e4, a = 0.094: the bound is 0.003 at
+    // r = 0.05 and 0.022 at r = 1, against a Poisson noise of sqrt(r^2 (1 - r^2) / N) <= 0.005 for random
+    // placement, so the lattice is held to a bound comparable to what a random sphere would reach by chance.
+    double worst = 0;
+    for (double x = 0.05; x <= 1.0 + 1e-12; x += 0.05) {
+      const double m = static_cast<double>(std::lower_bound(r.begin(), r.end(), x) - r.begin()) / p.size();
+      const double ru = std::cbrt(x * x);
+      const double bound = 3.0 * ru * ru * a / 4.0 + 48.0 / p.size();
+      INFO("r = " << x << ": M(<r) = " << m << " against " << x * x << ", bound " << bound);
+      CHECK(std::abs(m - x * x) < bound);
+      worst = std::max(worst, std::abs(m - x * x) / bound);
+    }
+    INFO("worst |M - r^2| / bound = " << worst);
+    CHECK(worst < 1.0);
+    // Mass 1, centre of mass at the origin, equal masses, as for the uniform ball.
+    double mass = 0;
+    Vec3 com = Vec3::Zero();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      mass += p.m[i];
+      com += p.m[i] * Vec3(p.x[i], p.y[i], p.z[i]);
+    }
+    CHECK(std::abs(mass - 1.0) < 2.3e-16 * p.size());
+    CHECK(com.norm() < 1e-14);
+  }
+}
+
+TEST_CASE("sphere: the stretch keeps directions and count - maps r_u to r_u^{3/2}", "[ic_sphere]") {
+  Generated u, s;
+  generate(u, {{"particles", 4000LL}});
+  generate(s, {{"particles", 4000LL}, {"profile", std::string("inverse_r")}});
+  const Particles& pu = u.state.particles;
+  const Particles& ps = s.state.particles;
+  REQUIRE(pu.size() == ps.size());
+  for (std::size_t i = 0; i < pu.size(); ++i) {
+    const double ru = radius_of(pu, i), rs = radius_of(ps, i);
+    CHECK(rs == Approx(std::pow(ru, 1.5)).margin(1e-15));
+    // Directions kept (the central point, at 1e-17 after the round-off centre-of-mass shift, has none).
+    if (ru > 1e-6) CHECK(ps.x[i] / rs == Approx(pu.x[i] / ru).margin(1e-14));
+  }
+}
+
+TEST_CASE("sphere: internal_energy sets u instead of T - not both", "[ic_sphere]") {
+  Generated g;
+  generate(g, {{"particles", 500LL}, {"internal_energy", 0.05}, {"profile", std::string("inverse_r")}});
+  const Particles& p = g.state.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    CHECK(p.u[i] == 0.05);
+    CHECK(std::isnan(p.T[i]));  // the EOS reports T from u
+  }
+  Generated t;
+  generate(t, {{"particles", 500LL}});
+  CHECK(std::isnan(t.state.particles.u[0]));  // without it, T (default 10 K) is given and the EOS sets u
+  CHECK(t.state.particles.T[0] == 10.0);
+  Generated bad;
+  CHECK_THROWS_AS(generate(bad, {{"internal_energy", 0.05}, {"temperature", 30.0}}), ConfigError);
+}
