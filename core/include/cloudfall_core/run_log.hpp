@@ -30,6 +30,7 @@ struct CLOUDFALL_API Totals {
   double p[3] = {0, 0, 0}, l[3] = {0, 0, 0};
   double rho_max = 0, t_min = 0, t_max = 0, h_min = 0;
   double sum_m_abs_v = 0;  // for relative momentum errors
+  double e_rad = 0;        // radiated energy at the same instant
 };
 CLOUDFALL_API Totals compute_totals(const State& s, const DiagnosticView& view);
 

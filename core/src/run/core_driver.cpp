@@ -34,6 +34,7 @@ void CoreDriver::energy_update(State& s, double dt) {
 #pragma omp parallel for reduction(+ : radiated) schedule(static)
     for (std::size_t i = 0; i < n; ++i) radiated += p.m[i] * (s.u_start[i] + dt * p.dudt[i] - p.u[i]);
     s.e_rad += radiated;
+    s.e_rad_last_step = radiated;
   } else {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) p.u[i] = s.u_start[i] + dt * p.dudt[i];

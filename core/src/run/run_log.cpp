@@ -74,6 +74,7 @@ Totals compute_totals(const State& s, const DiagnosticView& v) {
   t.t_max = n ? tmax : 0;
   t.h_min = std::isfinite(hmin) ? hmin : 0;
   t.sum_m_abs_v = smv;
+  t.e_rad = s.e_rad - (1.0 - v.step_fraction) * s.e_rad_last_step;
   return t;
 }
 
@@ -89,7 +90,7 @@ void StatsWriter::open(const std::string& path, const std::vector<std::string>& 
 
 void StatsWriter::write(const State& s, const Totals& t, double wall_s) {
   out_ << s.step << "," << s.time << "," << s.dt << "," << t.e_kin << "," << t.e_therm << "," << t.e_pot << ","
-       << s.e_rad << "," << (t.e_kin + t.e_therm + t.e_pot) << "," << t.p[0] << "," << t.p[1] << "," << t.p[2]
+       << t.e_rad << "," << (t.e_kin + t.e_therm + t.e_pot) << "," << t.p[0] << "," << t.p[1] << "," << t.p[2]
        << "," << t.l[0] << "," << t.l[1] << "," << t.l[2] << "," << t.rho_max << "," << t.t_min << "," << t.t_max
        << "," << t.h_min << "," << wall_s;
   for (const auto& m : metrics_) out_ << "," << s.metric(m);

@@ -286,7 +286,7 @@ int Simulation::execute() {
   progress(wall(), true);
   log_.info("done: " + std::to_string(s_.step) + " steps to t = " + fmt("%.6g", s_.time) + " in " + duration(wall()) +
             "; " + std::to_string(snap_index_) + " snapshots; energy change (E + E_rad - E0)/|E0| = " +
-            fmt("%.3e", e0_ != 0 ? (e + s_.e_rad - e0_) / std::abs(e0_) : 0.0));
+            fmt("%.3e", e0_ != 0 ? (e + t.e_rad - e0_) / std::abs(e0_) : 0.0));
   return 0;
 }
 

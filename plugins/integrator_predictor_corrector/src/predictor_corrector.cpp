@@ -73,6 +73,7 @@ class PredictorCorrector final : public Integrator {
     v.x = xm_.data(), v.y = ym_.data(), v.z = zm_.data();
     v.vx = vmx_.data(), v.vy = vmy_.data(), v.vz = vmz_.data();
     v.u = um_.data();
+    v.step_fraction = 0.5;
     return v;
   }
 

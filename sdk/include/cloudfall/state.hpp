@@ -43,7 +43,8 @@ class CLOUDFALL_API State {
   double time = 0;     // code units
   double dt = 0;       // the step being taken
   long long step = 0;
-  double e_rad = 0;    // energy removed by cooling so far (code units)
+  double e_rad = 0;    // energy removed by cooling so far, to the end of the last step (code units)
+  double e_rad_last_step = 0;  // of which in the last step
 
   // The run's equation of state (null when none): cooling asks it for u(T, rho) in the implicit solve.
   const Eos* eos = nullptr;

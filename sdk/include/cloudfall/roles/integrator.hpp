@@ -28,6 +28,9 @@ struct CLOUDFALL_API DiagnosticView {
   const double *x = nullptr, *y = nullptr, *z = nullptr;
   const double *vx = nullptr, *vy = nullptr, *vz = nullptr;
   const double* u = nullptr;
+  // Where the instant lies within the step just taken (1 = its end, 0.5 = its midpoint), so that the
+  // radiated energy of the same instant, e_rad - (1 - step_fraction) * e_rad_last_step, pairs with it.
+  double step_fraction = 1.0;
 };
 
 class CLOUDFALL_API Integrator : public Module {
