@@ -1,7 +1,7 @@
 # Validation (plugins/hydro_sph/tests/test_sph_validation.cpp): adiabatic collapse of a cold,
 # slowly rotating uniform gas sphere (M = R = G = 1) through bounce, SPH + direct gravity: the
-# Evrard (1988) test with a uniform instead of a 1/r density profile (the initial conditions have
-# no profile option yet). u0 = 0.05 GM/R (Evrard's value): T = 32.14 K for mu = 2.33 in these
+# Evrard (1988) test with a uniform instead of a 1/r density profile (the 1/r version is
+# configs/tests/evrard.yaml). u0 = 0.05 GM/R (Evrard's value): T = 32.14 K for mu = 2.33 in these
 # units (zeta(70 K) = 0.0726, u = 1.5 zeta T). Checks: total energy, momentum and angular
 # momentum through collapse (t_ff = 1.11) and bounce (maximum compression near t = 1.35).
 run:     {end_time: 1.6, seed: 3}

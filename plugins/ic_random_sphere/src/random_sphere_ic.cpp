@@ -8,8 +8,7 @@
 
 #include <cloudfall/units.hpp>
 
-#include "portable_uniform.hpp"
-#include "solid_body.hpp"
+#include <cloudfall/ic_helpers.hpp>
 
 namespace cloudfall::plugins {
 

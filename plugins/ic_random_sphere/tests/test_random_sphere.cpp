@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "portable_uniform.hpp"
+#include <cloudfall/ic_helpers.hpp>
 #include "random_sphere_ic.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::plugins::RandomSphereIC;

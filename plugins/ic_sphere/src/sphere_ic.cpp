@@ -6,7 +6,7 @@
 #include <string>
 
 #include "bcc_ball.hpp"
-#include "solid_body.hpp"
+#include <cloudfall/ic_helpers.hpp>
 
 namespace cloudfall::plugins {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sphere_ic.hpp"
-#include "test_params.hpp"
+#include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
 using cloudfall::plugins::SphereIC;
