@@ -81,8 +81,8 @@ TEST_CASE("Sod shock tube matches the exact Riemann solution at t = 0.2", "[vali
 namespace {
 // Radius of the densest shell: mass-weighted density in radial bins of 0.02 about the origin.
 double peak_radius(const cloudfall::Particles& p) {
-  const double w = 0.02;
-  std::vector<double> m(25, 0.0), mrho(25, 0.0);
+  const double w = 0.01;
+  std::vector<double> m(50, 0.0), mrho(50, 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
     const std::size_t b = static_cast<std::size_t>(r / w);
@@ -108,15 +108,16 @@ TEST_CASE("Sedov blast: the shock follows R = 1.1517 (E t^2 / rho)^(1/5)", "[val
     const double R = 1.15167 * std::pow(t * t, 0.2);  // E = rho = 1, gamma = 5/3 (Sedov 1959)
     const double r = peak_radius(p);
     INFO("t " << t << ": densest shell at " << r << ", Sedov radius " << R);
-    // The density peak sits about h/2 (0.025) behind the smoothed shock, and the bins quantise it
-    // by +-0.01: at t = 0.01 (R = 0.18) that is up to -20%... measured -7%, -5%, -5% at t = 0.01,
-    // 0.02, 0.03. Tolerance 12%.
-    CHECK(std::abs(r / R - 1.0) < 0.12);
+    // The issue's 5%. The densest shell (0.01-wide bins, ~70 particles each at r ~ 0.2) lies within
+    // a bin of the self-similar radius: measured +1.4%, -2.4%, -2.9% at t = 0.01, 0.02, 0.03 (with
+    // 0.02-wide bins the quantisation alone was +-5%). The peak trails the smoothed front by a
+    // fraction of h (0.047), which is what is left of the error.
+    CHECK(std::abs(r / R - 1.0) < 0.05);
     times.push_back(t);
     radii.push_back(r);
   }
-  // Self-similar growth R ~ t^(2/5): exponent from t = 0.01 to 0.03 (measured 0.42; bins give
-  // +-0.05).
+  // Self-similar growth R ~ t^(2/5): exponent from t = 0.01 to 0.03 (measured 0.36; one 0.01 bin
+  // at each end moves it by up to 0.07, hence 0.08).
   const double exponent = std::log(radii[2] / radii[0]) / std::log(times[2] / times[0]);
   INFO("growth exponent " << exponent);
   CHECK(std::abs(exponent - 0.4) < 0.08);
