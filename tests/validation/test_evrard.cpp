@@ -91,7 +91,7 @@ TEST_CASE("Evrard collapse: energy conserved to 1% through collapse and bounce -
                       << "; E_th max " << th.value << " at t = " << th.t << "; at t = 3: E_kin " << ek.back()
                       << ", E_th " << eth.back() << ", E_pot " << ep.back());
     // Times: the reference 0.88, 1.05, 1.07; the issue's window for the kinetic peak is 0.8-1.2 and the bounce
-    // is near 1.1 in these units. Measured (N = 4015): 0.96, 1.17, 1.17.
+    // is near 1.1 in these units. Measured: 0.94, 1.14, 1.15 at N = 9985 (0.96, 1.17, 1.17 at 4015).
     CHECK(kin.t > 0.8);
     CHECK(kin.t < 1.2);
     CHECK(pot.t > 0.95);
@@ -99,8 +99,8 @@ TEST_CASE("Evrard collapse: energy conserved to 1% through collapse and bounce -
     CHECK(th.t > 0.95);
     CHECK(th.t < 1.3);
     CHECK(kin.t < pot.t);  // infall first, then the bounce
-    // Sizes, against the reference 0.450, -2.543, 1.758 (lower at finite resolution). Measured (N = 4015): 0.328,
-    // -2.481, 1.678.
+    // Sizes, against the reference 0.450, -2.543, 1.758 (lower at finite resolution). Measured: 0.365,
+    // -2.514, 1.694 at N = 9985 (0.328, -2.481, 1.678 at 4015).
     CHECK(kin.value > 0.25);
     CHECK(kin.value < 0.5);
     CHECK(pot.value < -1.9);
