@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cloudfall/errors.hpp>
 #include <cloudfall/state.hpp>
+#include <cloudfall/testing.hpp>
 
 #include <cmath>
 #include <initializer_list>
@@ -19,15 +20,7 @@ namespace {
 
 // Resolve parameters as the core does for a YAML section: defaults filled in, given values marked given.
 Params resolve(std::initializer_list<std::pair<std::string, ParamValue>> given = {}) {
-  const ParamSpec spec = MultigridGravityModule::describe();
-  Params p(spec.name);
-  for (const ParamDef& d : spec.params())
-    if (d.default_value) p.set(d.name, *d.default_value, SourceLocation{}, false);
-  for (const auto& [key, value] : given) {
-    if (!spec.find(key)) throw std::logic_error("test sets unknown key " + key);
-    p.set(key, value, SourceLocation{}, true);
-  }
-  return p;
+  return cloudfall::testing::resolve_params(MultigridGravityModule::describe(), given);
 }
 
 }  // namespace
