@@ -1,5 +1,5 @@
 # ML91 sec. 10.1, Figs. 1 and 3 (left): Maclaurin disk with molecular cooling: rapid fragmentation over most of the disk, clumps joined by filaments.
-# Run:  cloudfall run configs/paper/maclaurin_cooling_32k.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/maclaurin_cooling_32k.yaml      (about 48 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 0.8, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

@@ -1,5 +1,5 @@
 # ML91 sec. 10.1, Figs. 2 and 3 (right): the same disk and perturbation field (same seed), isothermal at 70 K: fewer, weaker fragments nearer the centre; equivalent maximum densities about 3 times later.
-# Run:  cloudfall run configs/paper/maclaurin_isothermal_32k.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/maclaurin_isothermal_32k.yaml      (about 33 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 2.4, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

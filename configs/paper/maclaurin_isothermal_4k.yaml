@@ -1,5 +1,5 @@
 # ML91 sec. 10.1 (the 4,000-particle runs): the isothermal disk at 4,000 particles (the paper: similar to 32,000).
-# Run:  cloudfall run configs/paper/maclaurin_isothermal_4k.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/maclaurin_isothermal_4k.yaml      (about 16 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 2.4, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

@@ -1,5 +1,5 @@
 # ML91 sec. 10.1 (rejection method): the disk set up by the rejection method (eqs. 8.3-8.4): fewer fragments, longer filaments.
-# Run:  cloudfall run configs/paper/maclaurin_rejection_cooling.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/maclaurin_rejection_cooling.yaml      (about 45 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 0.8, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

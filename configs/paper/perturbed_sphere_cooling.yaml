@@ -1,5 +1,5 @@
 # ML91 sec. 10.4, Fig. 14: the perturbed standard cloud with cooling: dense filaments and knots, T ~ 5 K, rho_max rising fast from t ~ 2.5 to ~2800 by t = 2.8.
-# Run:  cloudfall run configs/paper/perturbed_sphere_cooling.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/perturbed_sphere_cooling.yaml      (about 45 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 2.8, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

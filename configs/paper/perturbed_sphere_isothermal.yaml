@@ -1,5 +1,5 @@
 # ML91 sec. 10.4, Fig. 13: the standard cloud from random positions (14% density noise), isothermal: differentially rotating disk, rho_max/rho_0 ~ 40 near 4 t_ff, no fragmentation.
-# Run:  cloudfall run configs/paper/perturbed_sphere_isothermal.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/perturbed_sphere_isothermal.yaml      (about 36 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 4.44, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

@@ -1,5 +1,5 @@
 # ML91 sec. 10.3, Figs. 8 (lower), 9, 10, 11, 12: the standard cloud with cooling: strong cooling along the axis by tau = 1.24, shocks above and below the disk, a ring at tau = 3.13, Omega ~ 1/r beyond 0.25.
-# Run:  cloudfall run configs/paper/smooth_sphere_cooling.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/smooth_sphere_cooling.yaml      (about 61 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 3.13, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

@@ -1,5 +1,5 @@
 # ML91 sec. 10.3, Figs. 7 and 8 (upper): the standard cloud on a bcc lattice, isothermal: differentially rotating disk, half-thickness 0.07, no fragmentation; Omega ~ 0.5/r beyond 0.5.
-# Run:  cloudfall run configs/paper/smooth_sphere_isothermal.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/smooth_sphere_isothermal.yaml      (about 17 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 3.44, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

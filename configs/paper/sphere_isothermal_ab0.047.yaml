@@ -1,5 +1,5 @@
 # ML91 sec. 10.2, Figs. 4, 5 (upper) and 6: random sphere, alpha*beta = 0.047: flattened disk, non-axisymmetric dense inner disk at tau = 1.92, ring mode, clumps by tau = 2.16-2.66.
-# Run:  cloudfall run configs/paper/sphere_isothermal_ab0.047.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/sphere_isothermal_ab0.047.yaml      (about 24 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 2.66, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}

@@ -1,5 +1,5 @@
 # ML91 sec. 10.2: random sphere, alpha*beta = 0.21: keeps expanding.
-# Run:  cloudfall run configs/paper/sphere_isothermal_ab0.21.yaml      (wall time on 2 cores: see docs/reproduction.md)
+# Run:  cloudfall run configs/paper/sphere_isothermal_ab0.21.yaml      (about 5 s on 2 idle cores; docs/reproduction.md)
 # M = 1e4 Msun, R = 12.6 pc; times in tau = (R^3/GM)^(1/2) = 6.67 Myr; t_ff = 1.111 tau.
 run:     {end_time: 3.04, seed: 1991}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}
