@@ -18,30 +18,10 @@ using cloudfall::plugins::RandomSphereIC;
 namespace {
 
 Particles generate(std::initializer_list<std::pair<std::string, ParamValue>> given) {
-  State state;
-  state.units = UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
-  RandomSphereIC ic(testing::resolve_params(RandomSphereIC::describe(), given), RunContext{});
-  ParticleBuilder b(state.particles);
-  ic.generate(b, state);
-  return std::move(state.particles);
+  return testing::generate_ic<RandomSphereIC>(given);
 }
-
-// Kolmogorov–Smirnov distance of a sample from the distribution function F.
-template <class F>
-double ks_distance(std::vector<double> v, F cdf) {
-  std::sort(v.begin(), v.end());
-  const double n = static_cast<double>(v.size());
-  double d = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const double f = cdf(v[i]);
-    d = std::max({d, std::abs(f - i / n), std::abs(f - (i + 1) / n)});
-  }
-  return d;
-}
-
-// P(sqrt(N) D > 1.95) = 0.1% for a sample of the distribution: the bound a correct generator fails once
-// in a thousand seeds (the seeds here are fixed, so the test is deterministic).
-double ks_bound(std::size_t n) { return 1.95 / std::sqrt(static_cast<double>(n)); }
+using testing::ks_bound;
+using testing::ks_distance;
 
 }  // namespace
 

@@ -2,12 +2,16 @@
 // every default filled in and the given values marked as given (without the core's validation).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "cloudfall/params.hpp"
+#include "cloudfall/roles/initial_conditions.hpp"
 
 namespace cloudfall::testing {
 
@@ -22,5 +26,34 @@ inline Params resolve_params(const ParamSpec& spec,
   }
   return p;
 }
+
+// The particles an initial-conditions module makes with these parameters (units of ML91's standard
+// cloud, M = 1e4 Msun, R = 12.6 pc).
+template <class IC>
+Particles generate_ic(std::initializer_list<std::pair<std::string, ParamValue>> given = {}) {
+  State state;
+  state.units = UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
+  IC ic(resolve_params(IC::describe(), given), RunContext{});
+  ParticleBuilder b(state.particles);
+  ic.generate(b, state);
+  return std::move(state.particles);
+}
+
+// Kolmogorov-Smirnov distance of a sample from the distribution function cdf.
+template <class F>
+double ks_distance(std::vector<double> v, F cdf) {
+  std::sort(v.begin(), v.end());
+  const double n = static_cast<double>(v.size());
+  double d = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double f = cdf(v[i]);
+    d = std::max({d, std::abs(f - i / n), std::abs(f - (i + 1) / n)});
+  }
+  return d;
+}
+
+// P(sqrt(N) D > 1.95) = 0.1% for a sample of the distribution: a correct sampler fails it once in a
+// thousand seeds (with fixed seeds the test is deterministic).
+inline double ks_bound(std::size_t n) { return 1.95 / std::sqrt(static_cast<double>(n)); }
 
 }  // namespace cloudfall::testing
