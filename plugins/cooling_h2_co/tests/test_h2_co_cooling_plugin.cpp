@@ -18,15 +18,8 @@ using cloudfall::testing::resolve_params;
 
 namespace {
 
-UnitSystem cloud_units() {
-  return UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
-}
-
-RunContext context() {
-  RunContext c;
-  c.units = cloud_units();
-  return c;
-}
+using testing::cloud_units;
+RunContext context() { return testing::cloud_context(); }
 
 // N particles of the standard cloud at T0, with the run's molecular EOS.
 struct Cloud {

@@ -18,16 +18,8 @@ using cloudfall::testing::resolve_params;
 
 namespace {
 
-// The standard cloud: M = 1e4 Msun, R = 12.6 pc (molecular.md 4.2)
-UnitSystem cloud_units() {
-  return UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
-}
-
-RunContext context() {
-  RunContext c;
-  c.units = cloud_units();
-  return c;
-}
+using testing::cloud_units;
+RunContext context() { return testing::cloud_context(); }
 
 }  // namespace
 

@@ -27,12 +27,21 @@ inline Params resolve_params(const ParamSpec& spec,
   return p;
 }
 
-// The particles an initial-conditions module makes with these parameters (units of ML91's standard
-// cloud, M = 1e4 Msun, R = 12.6 pc).
+// The code units of ML91's standard cloud: M = 1e4 Msun, R = 12.6 pc (molecular.md 4.2).
+inline UnitSystem cloud_units() { return UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec); }
+
+// A RunContext in those units, for constructing a module in a test.
+inline RunContext cloud_context() {
+  RunContext c;
+  c.units = cloud_units();
+  return c;
+}
+
+// The particles an initial-conditions module makes with these parameters, in the standard cloud's units.
 template <class IC>
 Particles generate_ic(std::initializer_list<std::pair<std::string, ParamValue>> given = {}) {
   State state;
-  state.units = UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
+  state.units = cloud_units();
   IC ic(resolve_params(IC::describe(), given), RunContext{});
   ParticleBuilder b(state.particles);
   ic.generate(b, state);
