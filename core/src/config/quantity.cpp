@@ -3,9 +3,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <map>
 #include <string>
 
+#include "cloudfall/errors.hpp"
+#include "cloudfall/unit_grammar.hpp"
 #include "cloudfall/units.hpp"
 #include "cloudfall_core/config.hpp"
 
@@ -13,40 +14,9 @@ namespace cloudfall::core {
 
 namespace {
 
-struct UnitWord {
-  const char* dimension;
-  double cgs;
-};
-
-const std::map<std::string, UnitWord>& unit_table() {
-  using namespace constants;
-  static const std::map<std::string, UnitWord> t = {
-      {"g", {"mass", 1.0}},           {"kg", {"mass", 1e3}},           {"Msun", {"mass", M_sun}},
-      {"cm", {"length", 1.0}},        {"m", {"length", 1e2}},          {"km", {"length", 1e5}},
-      {"au", {"length", au}},         {"AU", {"length", au}},          {"pc", {"length", parsec}},
-      {"kpc", {"length", 1e3 * parsec}},
-      {"cm/s", {"velocity", 1.0}},    {"m/s", {"velocity", 1e2}},      {"km/s", {"velocity", km}},
-      {"K", {"temperature", 1.0}},
-      {"s", {"time", 1.0}},           {"yr", {"time", year}},          {"kyr", {"time", 1e3 * year}},
-      {"Myr", {"time", 1e6 * year}},
-      {"g/cm^3", {"density", 1.0}},   {"g/cm3", {"density", 1.0}},
-      {"cm^-3", {"number density", 1.0}}, {"1/cm^3", {"number density", 1.0}},
-      {"erg", {"energy", 1.0}},       {"erg/g", {"specific energy", 1.0}},
-      {"erg/cm^3/s", {"volume emissivity", 1.0}},
-  };
-  return t;
-}
-
 std::string trim(const std::string& s) {
   std::size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-}
-
-std::string accepted_units(const std::string& dimension) {
-  std::string s;
-  for (const auto& [name, w] : unit_table())
-    if (dimension == w.dimension) s += (s.empty() ? "" : ", ") + name;
-  return s;
 }
 
 }  // namespace
@@ -54,39 +24,52 @@ std::string accepted_units(const std::string& dimension) {
 bool parse_quantity(const std::string& text, const std::string& canonical_unit, double* value,
                     std::string* error) {
   const std::string t = trim(text);
-  const char* begin = t.c_str();
+  std::string number = t;  // YAML's .inf (also with a unit: ".inf K") is strtod's inf
+  for (const char* yaml_inf : {".inf", "+.inf", "-.inf"})
+    if (number.rfind(yaml_inf, 0) == 0) number.erase(number.find('.'), 1);
+  const char* begin = number.c_str();
   char* end = nullptr;
   double x = std::strtod(begin, &end);
   if (end == begin) {
-    if (t == ".inf" || t == "inf") { *value = HUGE_VAL; return true; }
     *error = "expected a number" + (canonical_unit.empty() || canonical_unit == "1" || canonical_unit == "code"
                                         ? std::string()
                                         : " (optionally with a unit, e.g. '1.0 " + canonical_unit + "')") +
              ", got '" + t + "'";
     return false;
   }
+  if (std::isnan(x)) {
+    *error = "expected a number, got '" + t + "'";
+    return false;
+  }
   const std::string word = trim(std::string(end));
   if (word.empty()) { *value = x; return true; }
-  const auto& table = unit_table();
-  auto given = table.find(word);
-  auto canon = table.find(canonical_unit);
-  if (canon == table.end()) {
+  if (is_plain_number_unit(canonical_unit)) {
     *error = "takes a plain number" +
              (canonical_unit.empty() || canonical_unit == "1" ? std::string() : " in " + canonical_unit) +
              ", not a quantity with the unit '" + word + "'";
     return false;
   }
-  if (given == table.end()) {
-    *error = "unknown unit '" + word + "' (accepted for a " + canon->second.dimension + ": " +
-             accepted_units(canon->second.dimension) + ")";
+  UnitValue given, canon;
+  try {
+    canon = parse_unit(canonical_unit);
+  } catch (const Error& e) {  // refused by ParamBuilder::unit already; kept for hand-made specs
+    *error = std::string("declared with an invalid unit: ") + e.what();
     return false;
   }
-  if (std::string(given->second.dimension) != canon->second.dimension) {
-    *error = "'" + t + "' is a " + given->second.dimension + ", expected a " + canon->second.dimension +
-             " (" + accepted_units(canon->second.dimension) + ")";
+  const std::string dimension = dimension_name(canon.dimension);
+  try {
+    given = parse_unit(word);
+  } catch (const Error&) {
+    *error = "unknown unit '" + word + "' (accepted for a " + dimension + ": " + spellings_of(canonical_unit) +
+             "); every unit word is listed in docs/units.md";
     return false;
   }
-  *value = x * given->second.cgs / canon->second.cgs;
+  if (given.dimension != canon.dimension) {
+    *error = "'" + t + "' is a " + dimension_name(given.dimension) + ", expected a " + dimension + " (" +
+             spellings_of(canonical_unit) + ")";
+    return false;
+  }
+  *value = x * given.cgs / canon.cgs;
   return true;
 }
 

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "cloudfall/errors.hpp"
+#include "cloudfall/unit_grammar.hpp"
 #include "cloudfall_core/snapshot.hpp"
 
 namespace cloudfall::core {
@@ -137,47 +138,6 @@ Hid vlen_string_type() {
 
 // ---------------------------------------------------------------------------------------------
 // Units
-
-struct UnitWord {
-  const char* name;
-  double UnitSystem::*code;  // null for a fixed cgs value
-  double cgs;
-};
-
-const std::vector<UnitWord>& unit_words() {
-  using namespace constants;
-  static const std::vector<UnitWord> words = {
-      {"code_length", &UnitSystem::length_cm, 0},
-      {"code_mass", &UnitSystem::mass_g, 0},
-      {"code_time", &UnitSystem::time_s, 0},
-      {"code_velocity", &UnitSystem::velocity_cm_s, 0},
-      {"code_density", &UnitSystem::density_g_cm3, 0},
-      {"code_specific_energy", &UnitSystem::specific_energy_erg_g, 0},
-      {"code_energy", &UnitSystem::energy_erg, 0},
-      {"code_pressure", &UnitSystem::pressure_dyn_cm2, 0},
-      {"code_acceleration", &UnitSystem::acceleration_cm_s2, 0},
-      {"1", nullptr, 1.0},
-      {"dimensionless", nullptr, 1.0},
-      {"cm", nullptr, 1.0},
-      {"g", nullptr, 1.0},
-      {"s", nullptr, 1.0},
-      {"K", nullptr, 1.0},
-      {"erg", nullptr, 1.0},
-      {"dyn", nullptr, 1.0},
-      {"km", nullptr, km},
-      {"pc", nullptr, parsec},
-      {"au", nullptr, au},
-      {"Msun", nullptr, M_sun},
-      {"yr", nullptr, year},
-  };
-  return words;
-}
-
-std::string known_unit_words() {
-  std::string s;
-  for (const auto& w : unit_words()) s += (s.empty() ? "" : ", ") + std::string(w.name);
-  return s;
-}
 
 // The units, cgs factor and description written on every particle dataset.
 struct DatasetInfo {
@@ -740,57 +700,8 @@ void sync_file(const std::string& name) {
 
 }  // namespace
 
-double unit_cgs_factor(const std::string& unit, const UnitSystem& units) {
-  double factor = 1.0;
-  bool divide = false;
-  std::size_t i = 0;
-  const auto bad = [&](const std::string& why) -> Error {
-    return Error("unit '" + unit + "': " + why + " (known words: " + known_unit_words() + ")");
-  };
-  while (i < unit.size()) {
-    const char c = unit[i];
-    if (c == ' ' || c == '\t') { ++i; continue; }
-    if (c == '/') { divide = true; ++i; continue; }
-    if (c == '*' && !(i + 1 < unit.size() && unit[i + 1] == '*')) { ++i; continue; }
-    std::size_t j = i;
-    while (j < unit.size() && unit[j] != ' ' && unit[j] != '\t' && unit[j] != '/') {
-      if (unit[j] == '*') {
-        if (j + 1 < unit.size() && unit[j + 1] == '*') {  // "**" is a power, not a product
-          j += 2;
-          continue;
-        }
-        break;
-      }
-      ++j;
-    }
-    // a term: word, word^p or word**p
-    std::string term = unit.substr(i, j - i);
-    i = j;
-    double power = 1.0;
-    std::size_t caret = term.find('^');
-    std::size_t skip = 1;
-    if (caret == std::string::npos) {
-      caret = term.find("**");
-      skip = 2;
-    }
-    std::string word = term;
-    if (caret != std::string::npos) {
-      word = term.substr(0, caret);
-      const std::string p = term.substr(caret + skip);
-      char* end = nullptr;
-      power = std::strtod(p.c_str(), &end);
-      if (p.empty() || end != p.c_str() + p.size() || !std::isfinite(power)) throw bad("bad power '" + p + "'");
-    }
-    const UnitWord* found = nullptr;
-    for (const auto& w : unit_words())
-      if (word == w.name) found = &w;
-    if (!found) throw bad("unknown word '" + word + "'");
-    const double value = found->code ? units.*(found->code) : found->cgs;
-    factor *= std::pow(value, divide ? -power : power);
-    divide = false;
-  }
-  return factor;
-}
+// The one unit grammar (unit_grammar.hpp), with the code_* words valued in this run's units.
+double unit_cgs_factor(const std::string& unit, const UnitSystem& units) { return parse_unit(unit, &units).cgs; }
 
 std::string snapshot_name(int index) {
   char buf[32];

@@ -1,4 +1,5 @@
 #include "cloudfall/params.hpp"
+#include "cloudfall/unit_grammar.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -92,7 +93,13 @@ ParamBuilder& ParamBuilder::min(double v) { def().min = v; def().min_exclusive =
 ParamBuilder& ParamBuilder::min_exclusive(double v) { def().min = v; def().min_exclusive = true; return *this; }
 ParamBuilder& ParamBuilder::max(double v) { def().max = v; return *this; }
 ParamBuilder& ParamBuilder::choices(std::vector<std::string> c) { def().choices = std::move(c); return *this; }
-ParamBuilder& ParamBuilder::unit(std::string u) { def().unit = std::move(u); return *this; }
+ParamBuilder& ParamBuilder::unit(std::string u) {
+  // Refused here, when the spec is built, so that describe never prints a template that
+  // validation rejects (unit_grammar.hpp has the words).
+  check_declared_unit(u, (spec_->name.empty() ? "" : spec_->name + ".") + def().name);
+  def().unit = std::move(u);
+  return *this;
+}
 ParamBuilder& ParamBuilder::fallback(std::string key) { def().fallback = std::move(key); return *this; }
 
 ParamBuilder ParamSpec::add(ParamDef def) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 #include "cloudfall/export.hpp"
 
@@ -18,9 +19,12 @@ inline constexpr double m_H = 1.6735575e-24;      // g, mass of an H atom
 inline constexpr double year = 3.15576e7;         // s (Julian year)
 inline constexpr double km = 1.0e5;               // cm
 inline constexpr double eV = 1.602176634e-12;     // erg
+inline constexpr double L_sun = 3.828e33;       // erg/s (IAU 2015 nominal solar luminosity)
 inline constexpr double pi = 3.14159265358979323846;
 inline constexpr double R0 = k_B / m_H;           // ML91's gas constant, erg g^-1 K^-1
 }  // namespace constants
+
+struct Dimension;  // unit_grammar.hpp
 
 // Conversion factors from code units to cgs, derived from G, the mass unit M and the length unit R.
 struct CLOUDFALL_API UnitSystem {
@@ -37,6 +41,14 @@ struct CLOUDFALL_API UnitSystem {
   static UnitSystem from_mass_length(double mass_g, double length_cm);
   // Code pressure per unit code density per kelvin for mean molecular weight mu: zeta(T=1, mu) of eq. 9.2.
   double zeta_per_kelvin(double mu) const { return constants::R0 / mu / specific_energy_erg_g; }
+
+  // cgs value of the code unit of a dimension: M^a R^b tau^c (temperatures stay in K).
+  double code_unit_cgs(const Dimension& d) const;
+  // A value given in `unit` (any expression of unit_grammar.hpp: "erg/s", "Lsun", "km/s") in code
+  // units, e.g. to_code(1e-26, "erg/s") for a heating rate; from_code is the inverse. Throws
+  // Error for an unknown unit word.
+  double to_code(double value, const std::string& unit) const;
+  double from_code(double value, const std::string& unit) const;
 };
 
 }  // namespace cloudfall
