@@ -4,6 +4,7 @@
 #include "cloudfall/export.hpp"
 
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,16 +13,25 @@
 
 namespace cloudfall::core {
 
+// The SDK's Log for a run, through spdlog (kept out of this header): info and progress lines to
+// standard output, warnings ("warning: ...") to standard error, every line also to the run.log
+// file once open_file was called; debug lines to the file only, or also to the terminal when the
+// environment has CLOUDFALL_LOG=debug.
 class CLOUDFALL_API RunLog final : public Log {
  public:
-  RunLog() = default;
-  void open_file(const std::string& path);  // also copy messages to this file
+  RunLog();
+  ~RunLog() override;
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
+  void open_file(const std::string& path);  // also copy messages to this file (truncated)
   void info(const std::string& message) override;
   void warn(const std::string& message) override;
-  void progress(const std::string& line);  // terminal only (and the file)
+  void debug(const std::string& message) override;
+  void progress(const std::string& line);  // a progress line: like info
 
  private:
-  std::ofstream file_;
+  struct Sinks;
+  std::unique_ptr<Sinks> sinks_;
 };
 
 // Sums over particles, from one consistent instant (the integrator's DiagnosticView).

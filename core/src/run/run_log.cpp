@@ -11,26 +11,6 @@
 
 namespace cloudfall::core {
 
-void RunLog::open_file(const std::string& path) {
-  file_.open(path);
-  if (!file_) throw Error("cannot write the run log " + path);
-}
-
-void RunLog::info(const std::string& message) {
-  std::cout << message << std::endl;
-  if (file_) file_ << message << std::endl;
-}
-
-void RunLog::warn(const std::string& message) {
-  std::cerr << "warning: " << message << std::endl;
-  if (file_) file_ << "warning: " << message << std::endl;
-}
-
-void RunLog::progress(const std::string& line) {
-  std::cout << line << std::endl;
-  if (file_) file_ << line << std::endl;
-}
-
 Totals compute_totals(const State& s, const DiagnosticView& v) {
   const Particles& p = s.particles;
   const std::size_t n = p.size();

@@ -6,7 +6,6 @@
 
 namespace cloudfall {
 
-Log::~Log() = default;
 State::State() = default;
 State::~State() = default;
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cloudfall/export.hpp"
+#include "cloudfall/log.hpp"
 #include "cloudfall/particles.hpp"
 #include "cloudfall/units.hpp"
 
@@ -13,14 +14,6 @@ namespace cloudfall {
 
 class Eos;
 class Cooling;
-
-// Messages go to the terminal and to the run's log file.
-class CLOUDFALL_API Log {
- public:
-  virtual ~Log();
-  virtual void info(const std::string& message) = 0;
-  virtual void warn(const std::string& message) = 0;
-};
 
 // Given to every module when it is created: what it may need before any particle exists.
 struct CLOUDFALL_API RunContext {

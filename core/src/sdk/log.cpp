@@ -1,0 +1,7 @@
+#include "cloudfall/log.hpp"
+
+namespace cloudfall {
+
+Log::~Log() = default;
+
+}  // namespace cloudfall
