@@ -24,6 +24,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(spdlog REQUIRED)  # the run log, behind the SDK's Log (Debian libspdlog-dev, libfmt-dev)
+find_package(CLI11 REQUIRED)   # the command line (Debian libcli11-dev)
 if(TARGET yaml-cpp AND NOT TARGET yaml-cpp::yaml-cpp)
   add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)  # yaml-cpp 0.7 exports the target without a namespace
 endif()

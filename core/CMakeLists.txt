@@ -19,13 +19,13 @@ target_compile_definitions(cloudfall_core
           H5_USE_110_API)
 target_link_libraries(cloudfall_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Boost::headers
-  PRIVATE yaml-cpp::yaml-cpp ${HDF5_C_LIBRARIES} Boost::filesystem ${CMAKE_DL_LIBS})
+  PRIVATE yaml-cpp::yaml-cpp spdlog::spdlog ${HDF5_C_LIBRARIES} Boost::filesystem ${CMAKE_DL_LIBS})
 target_link_options(cloudfall_core PRIVATE "LINKER:--no-undefined")
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
 add_executable(cloudfall ${CLI_SOURCES})
 target_include_directories(cloudfall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cloudfall PRIVATE cloudfall_core)
+target_link_libraries(cloudfall PRIVATE cloudfall_core CLI11::CLI11)
 target_compile_definitions(cloudfall PRIVATE CLOUDFALL_VERSION="${PROJECT_VERSION}")
 set_target_properties(cloudfall PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 

@@ -1,0 +1,50 @@
+#include "command_support.hpp"
+
+#include <filesystem>
+
+#include "cloudfall/errors.hpp"
+#include "commands.hpp"
+
+namespace cloudfall::cli {
+
+using core::PluginManager;
+
+namespace {
+
+// Every role, in the order of the run file. The one place the CLI lists the roles.
+const Role kRoles[] = {Role::InitialConditions, Role::Eos,        Role::Hydro,      Role::Gravity,
+                       Role::Cooling,           Role::Integrator, Role::Diagnostics};
+
+}  // namespace
+
+std::pair<Role, core::PluginInfo> find_any_role(PluginManager& pm, const std::string& name) {
+  for (Role r : kRoles) {
+    std::error_code ec;
+    for (const auto& d : pm.dirs())
+      if (std::filesystem::exists(std::filesystem::path(d) / PluginManager::library_file(r, name), ec))
+        return {r, pm.find(r, name)};
+  }
+  std::vector<std::string> names;
+  std::string list;
+  for (const auto& p : pm.list_all()) {
+    names.push_back(p.name);
+    list += (list.empty() ? "" : ", ") + p.name;
+  }
+  const std::string near = core::nearest_word(name, names);
+  throw Error("no plugin named '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+              " (found: " + list + ")");
+}
+
+std::vector<core::Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<core::Override> out;
+  for (const auto& s : sets) {
+    try {
+      out.push_back(core::parse_override(s));
+    } catch (const ConfigError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace cloudfall::cli
