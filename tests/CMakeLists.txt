@@ -37,3 +37,10 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:c
   -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_work -DFIXTURES=${PROJECT_BINARY_DIR}/tests/fixtures
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
 set_tests_properties(cli.bad_input PROPERTIES LABELS "unit;cli")
+add_test(NAME cli.bad_flags COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_flags.cmake)
+set_tests_properties(cli.bad_flags PROPERTIES LABELS "unit;cli")
+add_test(NAME cli.plugin_names COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall>
+  -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_names_work -DFIXTURES=${PROJECT_BINARY_DIR}/tests/fixtures
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_names.cmake)
+set_tests_properties(cli.plugin_names PROPERTIES LABELS "unit;cli")

@@ -6,3 +6,13 @@ target_compile_definitions(cf_gravity_abi_mismatch PRIVATE CLOUDFALL_SDK_ABI=999
 cloudfall_add_plugin(cf_gravity_throwing SOURCES src/throwing.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
 cloudfall_add_plugin(cf_hydro_misnamed SOURCES src/misnamed.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
 add_custom_target(cloudfall_fixtures DEPENDS cf_gravity_abi_mismatch cf_gravity_throwing cf_hydro_misnamed)
+
+# Plugin-name mistakes, in a folder of their own (tests/cli/plugin_names.cmake, test_plugin_loader).
+set(CLOUDFALL_NAMING_FIXTURE_DIR "${PROJECT_BINARY_DIR}/tests/fixtures/naming" CACHE INTERNAL "")
+cloudfall_add_plugin(cf_hydro_wrong_prefix SOURCES src/wrong_prefix.cpp
+  OUTPUT_DIRECTORY ${CLOUDFALL_NAMING_FIXTURE_DIR} NO_INSTALL)
+cloudfall_add_plugin(cf_gravity_no_macro SOURCES src/no_macro.cpp OUTPUT_DIRECTORY ${CLOUDFALL_NAMING_FIXTURE_DIR} NO_INSTALL)
+cloudfall_add_plugin(cf_gravity_unprefixed SOURCES src/unprefixed.cpp
+  OUTPUT_DIRECTORY ${CLOUDFALL_NAMING_FIXTURE_DIR} NO_INSTALL)
+set_target_properties(cf_gravity_unprefixed PROPERTIES OUTPUT_NAME gravity_unprefixed)  # libgravity_unprefixed.so
+add_dependencies(cloudfall_fixtures cf_hydro_wrong_prefix cf_gravity_no_macro cf_gravity_unprefixed)

@@ -103,6 +103,11 @@ class CLOUDFALL_API PluginManager {
                                                                               const SourceLocation& where);
   Loaded load(const std::string& path);
   std::vector<std::string> names_of_role(Role role);
+  // plugin_names.cpp: a library's file name against the name and role it registers.
+  std::string elsewhere_on_path(Role role, const std::string& name);  // one message, or ""
+  void warn_unprefixed();  // libraries without the cf_ prefix that are cloudfall plugins
+  std::vector<std::string> unprefixed_;
+  bool scanned_unprefixed_ = false;
 
   std::vector<std::string> dirs_;
   std::map<std::string, Loaded> loaded_;  // by library path

@@ -24,9 +24,12 @@ std::pair<Role, core::PluginInfo> find_any_role(PluginManager& pm, const std::st
       if (std::filesystem::exists(std::filesystem::path(d) / PluginManager::library_file(r, name), ec))
         return {r, pm.find(r, name)};
   }
+  const auto all = pm.list_all();
+  for (const auto& p : all)  // a library that registers `name` under another file name:
+    if (p.name == name) pm.find(p.role, name);  // throws the one error that says how to rename it
   std::vector<std::string> names;
   std::string list;
-  for (const auto& p : pm.list_all()) {
+  for (const auto& p : all) {
     names.push_back(p.name);
     list += (list.empty() ? "" : ", ") + p.name;
   }

@@ -1,5 +1,6 @@
 #include "cloudfall_core/plugin_manager.hpp"
 #include "cloudfall_core/config.hpp"
+#include "plugin_names.hpp"
 
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
@@ -63,8 +64,11 @@ PluginManager::Loaded PluginManager::load(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error("cannot load plugin library " + path + ": " + e.what());
   }
+  const std::string macro = "end one source file of the plugin with CLOUDFALL_PLUGIN(Class, \"name\", \"version\") "
+                            "(from <cloudfall/plugin.hpp>), which exports the stamp and the registration function";
   if (!lib->has("cloudfall_plugin_stamp"))
-    throw Error(path + " is not a cloudfall plugin (it exports no cloudfall_plugin_stamp)");
+    throw Error(path + " is not a cloudfall plugin: it exports no cloudfall_plugin_stamp; if it is meant to be one, " +
+                macro);
   const PluginStamp& st = lib->get<const PluginStamp>("cloudfall_plugin_stamp");
   if (st.magic != plugin_stamp_magic) throw Error(path + ": unrecognised plugin stamp (corrupt or foreign library)");
   const std::string built_sdk = st.sdk_version ? st.sdk_version : "?";
@@ -81,7 +85,8 @@ PluginManager::Loaded PluginManager::load(const std::string& path) {
                 std::to_string(st.cxx11_abi) + ", this host with " + std::to_string(_GLIBCXX_USE_CXX11_ABI) +
                 ": rebuild it with the same compiler settings");
   const std::string symbol = "cloudfall_register_abi" + std::to_string(sdk_abi);
-  if (!lib->has(symbol)) throw Error(path + ": the plugin exports no " + symbol + " registration function");
+  if (!lib->has(symbol))
+    throw Error(path + ": the plugin exports no " + symbol + " registration function; " + macro);
   const PluginDescriptor* d = nullptr;
   try {
     auto reg = lib->get_alias<const PluginDescriptor*()>(symbol);
@@ -130,6 +135,8 @@ const PluginInfo& PluginManager::find(Role role, const std::string& name, const 
     if (fs::exists(p, ec)) hits.push_back(p.string());
   }
   if (hits.empty()) {
+    const std::string other = elsewhere_on_path(role, name);
+    if (!other.empty()) throw ConfigError(prefix_where(where) + role_section(role) + ".plugin: " + other);
     auto names = names_of_role(role);
     std::string msg = prefix_where(where) + role_section(role) + ".plugin: unknown plugin '" + name + "'";
     std::string near = nearest_word(name, names);
@@ -152,12 +159,17 @@ const PluginInfo& PluginManager::find(Role role, const std::string& name, const 
   } catch (const Error& e) {
     throw ConfigError(prefix_where(where) + e.what());
   }
+  if (l.info.name != name)
+    throw ConfigError(prefix_where(where) + role_section(role) + ".plugin: " + name + ": " + hits.front() +
+                      " calls itself '" + l.info.name + "', not '" + name + "' as its file name says; either write `" +
+                      role_section(l.info.role) + ": {plugin: " + l.info.name + "}` and " +
+                      rename_advice(l.info).substr(hits.front().size() + 1) + ", or register it as CLOUDFALL_PLUGIN(Class, \"" +
+                      name + "\", \"version\")");
   if (l.info.role != role)
     throw ConfigError(prefix_where(where) + "plugin '" + name + "' (" + hits.front() + ") plays the " +
-                      role_section(l.info.role) + " role, not " + role_section(role));
-  if (l.info.name != name)
-    throw ConfigError(prefix_where(where) + hits.front() + " calls itself '" + l.info.name + "', expected '" + name +
-                      "' from its file name");
+                      role_section(l.info.role) + " role, not " + role_section(role) + ": " + rename_advice(l.info) +
+                      ", and select it in the " + role_section(l.info.role) + " section");
+  warn_unprefixed();
   return loaded_.at(hits.front()).info;
 }
 
@@ -171,6 +183,7 @@ ParamSpec PluginManager::describe(Role role, const std::string& name, const Sour
 }
 
 std::vector<PluginInfo> PluginManager::list_all() {
+  warn_unprefixed();
   std::vector<PluginInfo> out;
   std::set<std::string> seen;
   for (const auto& dir : dirs_) {
@@ -190,6 +203,9 @@ std::vector<PluginInfo> PluginManager::list_all() {
           continue;
         }
         seen.insert(f.filename().string());
+        if (f.filename().string() != library_file(l.info.role, l.info.name))
+          warnings_.push_back("a run cannot select '" + l.info.name + "' under this file name: " +
+                              rename_advice(l.info));
         out.push_back(l.info);
       } catch (const Error& e) {
         warnings_.push_back(e.what());
