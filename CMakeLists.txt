@@ -58,11 +58,20 @@ foreach(_dir ${_plugin_dirs})
   endif()
   if(EXISTS "${_dir}/CMakeLists.txt")
     add_subdirectory(${_dir})
+    # Each built plugin's README and example run file: share/doc/cloudfall/plugins/<folder>/.
+    foreach(_doc README.md example.yaml)
+      if(EXISTS "${_dir}/${_doc}")
+        install(FILES "${_dir}/${_doc}" DESTINATION ${CMAKE_INSTALL_DOCDIR}/plugins/${_name})
+      endif()
+    endforeach()
   endif()
 endforeach()
 
 install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cloudfall PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cloudfall/configs)
+# The documentation: share/doc/cloudfall/ (README.md, docs/, plugins/*/README.md, examples/).
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 
 # `cmake --build build --target bench` runs every cf_bench_* program and writes docs/benchmarks.md.
 add_custom_target(bench

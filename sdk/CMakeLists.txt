@@ -10,4 +10,6 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/cloudfallConfigVersion.c
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(EXPORT cloudfallTargets NAMESPACE cloudfall:: DESTINATION ${CLOUDFALL_CMAKE_DIR})
 install(FILES "${PROJECT_BINARY_DIR}/cloudfallConfig.cmake" "${PROJECT_BINARY_DIR}/cloudfallConfigVersion.cmake"
-  cmake/CloudfallPlugin.cmake DESTINATION ${CLOUDFALL_CMAKE_DIR})
+  cmake/CloudfallPlugin.cmake cmake/cloudfall_catch_main.cpp DESTINATION ${CLOUDFALL_CMAKE_DIR})
+# The examples third parties start from (share/doc/cloudfall/examples/).
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)

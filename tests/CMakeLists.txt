@@ -1,6 +1,5 @@
 # Shared Catch2 main, the core's unit tests, plugin fixtures (ABI mismatch, throwing) and the SDK test.
-add_library(cloudfall_catch_main STATIC catch_main.cpp)
-target_link_libraries(cloudfall_catch_main PUBLIC Catch2::Catch2)
+# (the Catch2 main, cloudfall_catch_main, is made by cloudfall_add_test from sdk/cmake/.)
 
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
 if(UNIT_TESTS)

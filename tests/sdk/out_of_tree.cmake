@@ -15,6 +15,25 @@ foreach(d bin lib/cloudfall/plugins include/cloudfall lib/cmake/cloudfall share/
     message(FATAL_ERROR "the install lacks ${d}/")
   endif()
 endforeach()
+# The documentation and examples are installed; the internal READY note is not.
+foreach(f share/doc/cloudfall/README.md share/doc/cloudfall/docs/design.md share/doc/cloudfall/docs/units.md
+          share/doc/cloudfall/examples/point_mass/CMakeLists.txt share/doc/cloudfall/examples/lagrangian_radii/CMakeLists.txt
+          share/doc/cloudfall/plugins/gravity_direct/README.md include/cloudfall/unit_grammar.hpp include/cloudfall/log.hpp
+          lib/cmake/cloudfall/cloudfall_catch_main.cpp)
+  if(NOT EXISTS "${prefix}/${f}")
+    message(FATAL_ERROR "the install lacks ${f}")
+  endif()
+endforeach()
+if(EXISTS "${prefix}/include/cloudfall/READY")
+  message(FATAL_ERROR "the install contains the internal note include/cloudfall/READY")
+endif()
+file(GLOB_RECURSE sdk_headers "${prefix}/include/cloudfall/*.hpp")
+foreach(h ${sdk_headers})
+  file(STRINGS "${h}" third_party REGEX "#include [<\"](spdlog|fmt|CLI|yaml-cpp|hdf5|H5)")
+  if(third_party)
+    message(FATAL_ERROR "SDK header ${h} includes a third-party library: ${third_party}")
+  endif()
+endforeach()
 # The installed host finds its installed plugins with no environment variable set.
 set(ENV{CLOUDFALL_PLUGIN_PATH} "")
 run("${prefix}/bin/cloudfall" plugins)
@@ -42,3 +61,51 @@ if(nrows LESS 21)
   message(FATAL_ERROR "stats.csv has ${nrows} rows, expected a header and 21 steps")
 endif()
 message(STATUS "out-of-tree example plugin built and run: ${nrows} rows in stats.csv")
+
+# The diagnostics example: ROLE/NAME naming, a list parameter, metrics in stats.csv, and its own
+# Catch2 test through the installed cloudfall_add_test.
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/sdk/examples/lagrangian_radii" -B "${WORK_DIR}/lagrangian"
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/lagrangian")
+if(NOT EXISTS "${WORK_DIR}/lagrangian/libcf_diagnostics_lagrangian_radii.so")
+  message(FATAL_ERROR "cloudfall_add_plugin(ROLE diagnostics NAME lagrangian_radii) made no libcf_diagnostics_lagrangian_radii.so")
+endif()
+run(${CMAKE_CTEST_COMMAND} --test-dir "${WORK_DIR}/lagrangian" --output-on-failure)
+if(NOT LAST_OUT MATCHES "100% tests passed, 0 tests failed out of 2")
+  message(FATAL_ERROR "the example's own tests did not run:\n${LAST_OUT}")
+endif()
+set(ENV{CLOUDFALL_PLUGIN_PATH} "${WORK_DIR}/lagrangian")
+run("${prefix}/bin/cloudfall" run "${SOURCE_DIR}/sdk/examples/lagrangian_radii/example.yaml"
+    --output "${WORK_DIR}/lagrangian_run" --set run.max_steps=10 --set diagnostics.mass_fractions=[0.25,0.5,1.0] --quiet)
+file(STRINGS "${WORK_DIR}/lagrangian_run/stats.csv" rows)
+list(GET rows 0 header)
+list(GET rows -1 last)
+string(REPLACE "," ";" header "${header}")
+string(REPLACE "," ";" last "${last}")
+foreach(col lagrangian_radii.r25 lagrangian_radii.r50 lagrangian_radii.r100)
+  list(FIND header ${col} k)
+  if(k LESS 0)
+    message(FATAL_ERROR "stats.csv has no column ${col}: ${header}")
+  endif()
+  list(GET last ${k} value)
+  set(${col} ${value})
+endforeach()
+# Radii of a 12.6 pc sphere: positive, ordered, and the whole mass within ~12.6 pc (it collapses a little).
+if(NOT (lagrangian_radii.r25 GREATER 0 AND lagrangian_radii.r50 GREATER lagrangian_radii.r25
+        AND lagrangian_radii.r100 GREATER lagrangian_radii.r50 AND lagrangian_radii.r100 LESS 13))
+  message(FATAL_ERROR "implausible Lagrangian radii (pc): ${lagrangian_radii.r25} ${lagrangian_radii.r50} ${lagrangian_radii.r100}")
+endif()
+message(STATUS "lagrangian_radii: r25 ${lagrangian_radii.r25} pc, r50 ${lagrangian_radii.r50} pc, r100 ${lagrangian_radii.r100} pc")
+
+# OUTPUT_DIRECTORY is honoured out of tree.
+file(WRITE "${WORK_DIR}/outdir/CMakeLists.txt" "cmake_minimum_required(VERSION 3.18)
+project(outdir LANGUAGES CXX)
+find_package(cloudfall REQUIRED)
+cloudfall_add_plugin(ROLE gravity NAME point_mass SOURCES ${SOURCE_DIR}/sdk/examples/point_mass/src/point_mass.cpp
+  OUTPUT_DIRECTORY \${CMAKE_BINARY_DIR}/my_plugins)
+")
+run(${CMAKE_COMMAND} -S "${WORK_DIR}/outdir" -B "${WORK_DIR}/outdir/build" -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/outdir/build")
+if(NOT EXISTS "${WORK_DIR}/outdir/build/my_plugins/libcf_gravity_point_mass.so")
+  message(FATAL_ERROR "OUTPUT_DIRECTORY was ignored out of tree")
+endif()
