@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cloudfall/export.hpp"
+#include "cloudfall/module_state.hpp"
 #include "cloudfall/particles.hpp"
 #include "cloudfall/state.hpp"
 
@@ -43,6 +44,12 @@ class CLOUDFALL_API Module {
   virtual double dt_limit(const State&) const { return std::numeric_limits<double>::infinity(); }
   // Called once at the end of the run (summaries to the log).
   virtual void finish(State&) {}
+  // What the module carries between steps, for checkpoints (module_state.hpp). save_state may be
+  // called after any step; restore_state is called on a freshly created module, after setup(),
+  // with what save_state wrote, and must leave the module as it was when saved. Modules that keep
+  // nothing between steps keep the defaults.
+  virtual void save_state(ModuleState&) const {}
+  virtual void restore_state(const ModuleState&) {}
   // A report on the initial state (after the first evaluation), printed by `cloudfall check` and
   // at the start of a run; e.g. the stability parameters of ML91 sec. 7. Nothing by default.
   virtual void initial_report(const State&, Log&) const {}
