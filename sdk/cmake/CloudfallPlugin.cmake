@@ -14,7 +14,8 @@
 # cloudfall_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...] [LABELS <label>...])
 #   A Catch2 2.x test executable (a main is provided) linked to the SDK and registered with CTest,
 #   one test per TEST_CASE (catch_discover_tests). Defines CLOUDFALL_SOURCE_DIR and
-#   CLOUDFALL_BINARY_DIR (the project's). Does nothing when CLOUDFALL_BUILD_TESTS is OFF; out of
+#   CLOUDFALL_BINARY_DIR (the project's). Call enable_testing() (or include(CTest)) in the
+#   top-level CMakeLists.txt first, so that ctest finds the tests. Does nothing when CLOUDFALL_BUILD_TESTS is OFF; out of
 #   tree, needs Catch2 (Debian package catch2) and skips the test with a warning without it.
 
 set(_CLOUDFALL_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}")
@@ -104,7 +105,10 @@ function(cloudfall_add_test name)
     endif()
     include(Catch)  # beside Catch2's package config: catch_discover_tests
   endif()
-  enable_testing()
+  if(NOT CMAKE_TESTING_ENABLED)
+    message(WARNING "cloudfall_add_test(${name}): call enable_testing() (or include(CTest)) in the top-level "
+                    "CMakeLists.txt first, or ctest will not find the test")
+  endif()
   _cloudfall_catch_main(_main)
   add_executable(${name} ${CFT_SOURCES})
   if(TARGET cloudfall_core)

@@ -9,5 +9,6 @@ project(cloudfall_lagrangian_radii LANGUAGES CXX)
 find_package(cloudfall REQUIRED)
 # The file name (libcf_diagnostics_lagrangian_radii.so) follows from ROLE and NAME.
 cloudfall_add_plugin(ROLE diagnostics NAME lagrangian_radii SOURCES src/lagrangian_radii.cpp src/enclosed_mass.cpp)
+enable_testing()
 cloudfall_add_test(test_lagrangian_radii SOURCES tests/test_enclosed_mass.cpp src/enclosed_mass.cpp)
 target_include_directories(test_lagrangian_radii PRIVATE src)
