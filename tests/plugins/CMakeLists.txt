@@ -6,3 +6,7 @@ target_compile_definitions(cf_gravity_abi_mismatch PRIVATE CLOUDFALL_SDK_ABI=999
 cloudfall_add_plugin(cf_gravity_throwing SOURCES src/throwing.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
 cloudfall_add_plugin(cf_hydro_misnamed SOURCES src/misnamed.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
 add_custom_target(cloudfall_fixtures DEPENDS cf_gravity_abi_mismatch cf_gravity_throwing cf_hydro_misnamed)
+# A plugin of a role the core does not know (tests/unit/test_role_registry.cpp registers it).
+cloudfall_add_plugin(cf_tracer_counter SOURCES src/tracer_counter.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+target_include_directories(cf_tracer_counter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_dependencies(cloudfall_fixtures cf_tracer_counter)
