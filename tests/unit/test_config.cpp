@@ -29,10 +29,10 @@ ParamSpec ic_spec() {
   return s;
 }
 
-ParamSpec lookup(Role r, const std::string& name, const SourceLocation& where) {
-  if (r == Role::Cooling && name == "h2_co") return cooling_spec();
-  if (r == Role::InitialConditions && name == "random_sphere") return ic_spec();
-  throw ConfigError(where.str() + ": " + role_section(r) + ".plugin: unknown plugin '" + name + "'");
+ParamSpec lookup(const std::string& r, const std::string& name, const SourceLocation& where) {
+  if (r == "cooling" && name == "h2_co") return cooling_spec();
+  if (r == "initial_conditions" && name == "random_sphere") return ic_spec();
+  throw ConfigError(where.str() + ": " + r + ".plugin: unknown plugin '" + name + "'");
 }
 
 RunConfig resolve(const std::string& yaml, const std::vector<Override>& ov = {}) {
@@ -63,7 +63,7 @@ TEST_CASE("a valid file resolves with every default filled and quantities conver
   CHECK(c.run.get<double>("end_time") == 0.9);
   CHECK(c.run.get<long long>("max_steps") == 1000000);  // default
   CHECK(c.units.get<double>("mass") == 1.0e4);
-  const ModuleSelection* ic = c.find(Role::InitialConditions);
+  const ModuleSelection* ic = c.find("initial_conditions");
   REQUIRE(ic);
   CHECK(ic->plugin == "random_sphere");
   CHECK(ic->params.get<double>("temperature") == 70.0);
@@ -72,7 +72,7 @@ TEST_CASE("a valid file resolves with every default filled and quantities conver
   CHECK_FALSE(ic->params.given("seed"));
   CHECK(ic->params.given("temperature"));
   CHECK(ic->params.location("temperature").line == 3);
-  const ModuleSelection* cool = c.find(Role::Cooling);
+  const ModuleSelection* cool = c.find("cooling");
   REQUIRE(cool);
   CHECK(cool->params.get<double>("co_abundance") == 1.0e-4);
   CHECK(cool->params.get<bool>("cosmic_rays") == false);
@@ -80,15 +80,15 @@ TEST_CASE("a valid file resolves with every default filled and quantities conver
   CHECK(c.resolved_yaml.find("cosmic_rays: false") != std::string::npos);
   // The resolved YAML is itself a valid run file that resolves to the same values.
   RunConfig again = ConfigDocument::from_string(c.resolved_yaml, "resolved.yaml").resolve(lookup);
-  CHECK(again.find(Role::InitialConditions)->params.get<double>("temperature") == 70.0);
-  CHECK(again.find(Role::Cooling)->params.get<double>("co_abundance") == 1.0e-4);
+  CHECK(again.find("initial_conditions")->params.get<double>("temperature") == 70.0);
+  CHECK(again.find("cooling")->params.get<double>("co_abundance") == 1.0e-4);
 }
 
 TEST_CASE("quantities in other units are converted to the declared unit", "[config]") {
   RunConfig c = resolve(R"(initial_conditions: {plugin: random_sphere, radius: 3.0857e18 cm, v_equator: 1000 m/s}
 )");
-  CHECK(c.find(Role::InitialConditions)->params.get<double>("radius") == Approx(1.0).epsilon(1e-12));
-  CHECK(c.find(Role::InitialConditions)->params.get<double>("v_equator") == Approx(1.0).epsilon(1e-12));
+  CHECK(c.find("initial_conditions")->params.get<double>("radius") == Approx(1.0).epsilon(1e-12));
+  CHECK(c.find("initial_conditions")->params.get<double>("v_equator") == Approx(1.0).epsilon(1e-12));
 }
 
 TEST_CASE("an unknown key names file:line:column and the nearest valid key", "[config]") {
@@ -166,7 +166,7 @@ TEST_CASE("malformed YAML gives the line and column", "[config]") {
 TEST_CASE("command-line overrides (--set) change any key and are named as the origin of their errors", "[config]") {
   RunConfig c = resolve(kGood, {parse_override("initial_conditions.temperature=65 K"),
                                 parse_override("run.max_steps=0"), parse_override("gravity.plugin=none")});
-  CHECK(c.find(Role::InitialConditions)->params.get<double>("temperature") == 65.0);
+  CHECK(c.find("initial_conditions")->params.get<double>("temperature") == 65.0);
   CHECK(c.run.get<long long>("max_steps") == 0);
   std::string e = error_of(kGood, {parse_override("cooling.co_abundance=-1")});
   CHECK(e.find("--set cooling.co_abundance: cooling.co_abundance: -1.0 is below the minimum") != std::string::npos);
@@ -180,8 +180,17 @@ TEST_CASE("an unknown plugin is reported through the lookup", "[config]") {
 
 TEST_CASE("plugin: none switches a role off", "[config]") {
   RunConfig c = resolve("cooling: {plugin: none}\ninitial_conditions: {plugin: random_sphere, radius: 1}\n");
-  CHECK(c.find(Role::Cooling) == nullptr);
-  CHECK(error_of("cooling: {plugin: none, co_abundance: 1}\n").find("takes no other keys") != std::string::npos);
+  CHECK(c.find("cooling") == nullptr);
+  // Switching a role off (often `--set cooling.plugin=none`) drops the section's other keys with a note.
+  RunConfig off = resolve("cooling: {plugin: none, co_abundance: 1}\ninitial_conditions: {plugin: random_sphere, radius: 1}\n");
+  CHECK(off.find("cooling") == nullptr);
+  REQUIRE(off.notes.size() == 1);
+  CHECK(off.notes[0].find("cooling: plugin: none switches the cooling role off; its other keys are ignored (co_abundance)") !=
+        std::string::npos);
+  RunConfig set_off = resolve("cooling: {plugin: h2_co, co_abundance: 1}\ninitial_conditions: {plugin: random_sphere, radius: 1}\n",
+                              {parse_override("cooling.plugin=none")});
+  CHECK(set_off.find("cooling") == nullptr);
+  CHECK(set_off.notes.size() == 1);
 }
 
 TEST_CASE("a list of initial conditions is applied in order", "[config]") {
@@ -192,7 +201,7 @@ TEST_CASE("a list of initial conditions is applied in order", "[config]") {
                         {parse_override("initial_conditions.1.particles=30")});
   std::vector<long long> counts;
   for (const auto& m : c.modules)
-    if (m.role == Role::InitialConditions) counts.push_back(m.params.get<long long>("particles"));
+    if (m.role == "initial_conditions") counts.push_back(m.params.get<long long>("particles"));
   CHECK(counts == std::vector<long long>{10, 30});
 }
 

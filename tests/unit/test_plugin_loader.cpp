@@ -13,7 +13,7 @@ namespace {
 const std::string kFixtures = std::string(CLOUDFALL_BINARY_DIR) + "/tests/fixtures";
 const std::string kPlugins = std::string(CLOUDFALL_BINARY_DIR) + "/lib/cloudfall/plugins";
 
-std::string error_of(PluginManager& pm, Role r, const std::string& name) {
+std::string error_of(PluginManager& pm, const std::string& r, const std::string& name) {
   try {
     pm.find(r, name);
   } catch (const Error& e) {
@@ -25,7 +25,7 @@ std::string error_of(PluginManager& pm, Role r, const std::string& name) {
 
 TEST_CASE("a plugin built against another SDK ABI is refused naming both versions", "[plugins]") {
   PluginManager pm({kFixtures});
-  const std::string e = error_of(pm, Role::Gravity, "abi_mismatch");
+  const std::string e = error_of(pm, "gravity", "abi_mismatch");
   CHECK(e.find("plugin 'abi_mismatch'") != std::string::npos);
   CHECK(e.find("(ABI 999)") != std::string::npos);
   CHECK(e.find("this host is " + std::string(sdk_version) + " (ABI " + std::to_string(sdk_abi) + ")") !=
@@ -35,7 +35,7 @@ TEST_CASE("a plugin built against another SDK ABI is refused naming both version
 
 TEST_CASE("an unknown plugin name lists the plugins of that role and the folders searched", "[plugins]") {
   PluginManager pm({kFixtures});
-  const std::string e = error_of(pm, Role::Gravity, "throwin");
+  const std::string e = error_of(pm, "gravity", "throwin");
   CHECK(e.find("gravity.plugin: unknown plugin 'throwin'; did you mean 'throwing'?") != std::string::npos);
   CHECK(e.find("available gravity plugins: abi_mismatch, throwing, none") != std::string::npos);
   CHECK(e.find(kFixtures) != std::string::npos);
@@ -43,12 +43,12 @@ TEST_CASE("an unknown plugin name lists the plugins of that role and the folders
 
 TEST_CASE("a library whose declared name differs from its file name is refused", "[plugins]") {
   PluginManager pm({kFixtures});
-  CHECK(error_of(pm, Role::Hydro, "misnamed").find("calls itself 'other_name'") != std::string::npos);
+  CHECK(error_of(pm, "hydro", "misnamed").find("calls itself 'other_name'") != std::string::npos);
 }
 
 TEST_CASE("a plugin is created with its parameters and dies before its library", "[plugins]") {
   PluginManager pm({kFixtures});
-  const PluginInfo& info = pm.find(Role::Gravity, "throwing");
+  const PluginInfo& info = pm.find("gravity", "throwing");
   CHECK(info.version == "0.0.1");
   CHECK(info.description == "fixture: throws in accelerations()");
   Params p("gravity");
@@ -62,7 +62,7 @@ TEST_CASE("a plugin is created with its parameters and dies before its library",
 
 TEST_CASE("the first folder on the path wins and the duplicate is reported", "[plugins]") {
   PluginManager pm({kFixtures, kFixtures + "/."});
-  pm.find(Role::Gravity, "throwing");
+  pm.find("gravity", "throwing");
   REQUIRE_FALSE(pm.warnings().empty());
   CHECK(pm.warnings().front().find("found twice") != std::string::npos);
 }
@@ -72,6 +72,6 @@ TEST_CASE("the search path puts --plugin-path and the YAML's folders before the 
   REQUIRE(path.size() >= 3);
   CHECK(path[0] == "/a");
   CHECK(path[1] == "/b");
-  CHECK(PluginManager::library_file(Role::Gravity, "direct") == "libcf_gravity_direct.so");
-  CHECK(PluginManager::library_file(Role::InitialConditions, "sphere") == "libcf_ic_sphere.so");
+  CHECK(PluginManager::library_file("gravity", "direct") == "libcf_gravity_direct.so");
+  CHECK(PluginManager::library_file("initial_conditions", "sphere") == "libcf_ic_sphere.so");
 }

@@ -1,5 +1,7 @@
 #include "validation_support.hpp"
 
+#include <cloudfall/testing.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -31,20 +33,8 @@ std::string run_config(const std::string& config, const std::string& name, const
 }
 
 std::map<std::string, std::vector<double>> read_stats(const std::string& dir) {
-  std::ifstream f(dir + "/stats.csv");
-  REQUIRE(f.good());
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(f, line)) {
-    std::stringstream ls(line);
-    std::size_t k = 0;
-    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k) cols[names[k]].push_back(std::stod(c));
-  }
-  return cols;
+  REQUIRE(std::ifstream(dir + "/stats.csv").good());
+  return cloudfall::testing::read_stats_csv(dir + "/stats.csv");
 }
 
 cloudfall::Particles read_particles(const std::string& path, double* time) {

@@ -5,6 +5,7 @@
 #include "cloudfall/export.hpp"
 
 #include <functional>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,7 +23,7 @@ struct CLOUDFALL_API Override {
 CLOUDFALL_API Override parse_override(const std::string& text);
 
 struct CLOUDFALL_API ModuleSelection {
-  Role role = Role::Hydro;
+  std::string role;         // the role's name (role.hpp)
   std::string plugin;       // the YAML name; never "none"
   SourceLocation location;  // of the section
   Params params;            // filled by resolve()
@@ -35,11 +36,13 @@ struct CLOUDFALL_API RunConfig {
   std::vector<ModuleSelection> modules;  // in role order; initial conditions in list order
   std::vector<std::string> plugin_path;  // from the YAML, made absolute relative to the file
   std::string resolved_yaml;             // every default filled in
-  const ModuleSelection* find(Role r) const;
+  std::vector<std::string> notes;        // worth telling the user, not errors (a role switched off with keys)
+  const ModuleSelection* find(const std::string& role) const;
 };
 
 // Returns the spec of a plugin, or throws ConfigError (naming the choices) if there is none.
-using SpecLookup = std::function<ParamSpec(Role, const std::string& plugin, const SourceLocation& where)>;
+using SpecLookup =
+    std::function<ParamSpec(const std::string& role, const std::string& plugin, const SourceLocation& where)>;
 
 class CLOUDFALL_API ConfigDocument {
  public:
@@ -76,6 +79,9 @@ CLOUDFALL_API ParamSpec output_spec();
 // (a bare number is taken to be in it). Returns false and sets *error when it cannot.
 CLOUDFALL_API bool parse_quantity(const std::string& text, const std::string& canonical_unit, double* value,
                     std::string* error);
+
+// `cloudfall describe`: the spec's parameters, rules and a YAML template for a module of `role`.
+CLOUDFALL_API void describe_plugin(std::ostream& os, const ParamSpec& spec, const std::string& role);
 
 // The closest of `candidates` to `word` (edit distance), or "" when none is close.
 CLOUDFALL_API std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates);

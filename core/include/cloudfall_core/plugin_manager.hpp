@@ -21,7 +21,7 @@ namespace cloudfall::core {
 
 struct CLOUDFALL_API PluginInfo {
   std::string name;
-  Role role = Role::Hydro;
+  std::string role;  // the role's name (role.hpp)
   std::string version;
   std::string sdk_version;
   std::string description;
@@ -67,19 +67,22 @@ class CLOUDFALL_API PluginManager {
   // found from the executable's own location.
   static std::vector<std::string> search_path(const std::vector<std::string>& cli_dirs,
                                               const std::vector<std::string>& yaml_dirs);
-  static std::string library_file(Role role, const std::string& name);  // "libcf_gravity_direct.so"
+  static std::string library_file(const std::string& role, const std::string& name);  // "libcf_gravity_direct.so"
 
   const std::vector<std::string>& dirs() const { return dirs_; }
 
   // Loads (once) and returns the plugin, or throws Error: unknown name (with the plugins of that
   // role found and the folders searched), ABI mismatch (both versions), wrong role.
-  const PluginInfo& find(Role role, const std::string& name, const SourceLocation& where = {});
-  ParamSpec describe(Role role, const std::string& name, const SourceLocation& where = {});
+  const PluginInfo& find(const std::string& role, const std::string& name, const SourceLocation& where = {});
+  ParamSpec describe(const std::string& role, const std::string& name, const SourceLocation& where = {});
   // Every plugin found on the path (each library loaded to read its stamp).
   std::vector<PluginInfo> list_all();
   // Warnings collected while scanning (the same name in two folders, unreadable libraries).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
+  // A new module of that role (checked against the role's class).
+  ModuleHandle<Module> create_module(const std::string& role, const std::string& name, const Params& params,
+                                     const RunContext& ctx, const SourceLocation& where = {});
   template <class R>
   ModuleHandle<R> create(const std::string& name, const Params& params, const RunContext& ctx,
                          const SourceLocation& where = {}) {
@@ -87,7 +90,7 @@ class CLOUDFALL_API PluginManager {
     R* typed = dynamic_cast<R*>(module);
     if (!typed) {
       delete module;
-      throw Error("plugin '" + name + "' does not implement the " + role_section(R::role) + " role");
+      throw Error("plugin '" + name + "' does not implement the " + std::string(R::role) + " role");
     }
     return ModuleHandle<R>(std::move(lib), std::unique_ptr<R>(typed), name);
   }
@@ -97,12 +100,13 @@ class CLOUDFALL_API PluginManager {
     std::shared_ptr<boost::dll::shared_library> lib;
     PluginInfo info;
   };
-  std::pair<std::shared_ptr<boost::dll::shared_library>, Module*> instantiate(Role role, const std::string& name,
+  std::pair<std::shared_ptr<boost::dll::shared_library>, Module*> instantiate(const std::string& role,
+                                                                              const std::string& name,
                                                                               const Params& params,
                                                                               const RunContext& ctx,
                                                                               const SourceLocation& where);
   Loaded load(const std::string& path);
-  std::vector<std::string> names_of_role(Role role);
+  std::vector<std::string> names_of_role(const std::string& role);
 
   std::vector<std::string> dirs_;
   std::map<std::string, Loaded> loaded_;  // by library path

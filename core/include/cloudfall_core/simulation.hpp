@@ -21,16 +21,35 @@ struct CLOUDFALL_API RunOptions {
   bool quiet = false;                       // --quiet: no progress lines
 };
 
-// The modules of one run, in role order. Declared after the PluginManager that made them.
+// One module of a run and the role it plays.
+struct CLOUDFALL_API LoadedModule {
+  std::string role;  // the role's name (role.hpp)
+  ModuleHandle<Module> handle;
+  const std::string& name() const { return handle.name(); }
+  Module* get() const { return handle.get(); }
+};
+
+// The modules of one run, in role order (roles()), list order within a role. Declared after the
+// PluginManager that made them.
 struct CLOUDFALL_API ModuleSet {
-  std::vector<ModuleHandle<InitialConditions>> initial_conditions;
-  ModuleHandle<Eos> eos;
-  ModuleHandle<Hydro> hydro;
-  ModuleHandle<Gravity> gravity;
-  std::vector<ModuleHandle<Cooling>> cooling;
-  ModuleHandle<Integrator> integrator;
-  std::vector<ModuleHandle<Diagnostics>> diagnostics;
+  std::vector<LoadedModule> modules;
+
+  // The first module implementing role class R (null if none), and every one.
+  template <class R>
+  R* first() const {
+    for (const auto& m : modules)
+      if (m.role == R::role) return dynamic_cast<R*>(m.get());
+    return nullptr;
+  }
+  template <class R>
+  std::vector<std::pair<std::string, R*>> all_of() const {
+    std::vector<std::pair<std::string, R*>> v;
+    for (const auto& m : modules)
+      if (m.role == R::role) v.emplace_back(m.name(), dynamic_cast<R*>(m.get()));
+    return v;
+  }
   std::vector<std::pair<std::string, Module*>> all() const;  // (name, module) for the generic hooks
+  const LoadedModule* find(const Module* m) const;
 };
 
 // Loads the document, finds the plugins and validates everything; throws ConfigError listing every

@@ -20,9 +20,6 @@ using core::PluginManager;
 
 namespace {
 
-const Role kRoles[] = {Role::InitialConditions, Role::Eos,        Role::Hydro,      Role::Gravity,
-                       Role::Cooling,           Role::Integrator, Role::Diagnostics};
-
 const char* kUsage = R"(usage: cloudfall <command> [options]
 
 commands:
@@ -86,13 +83,14 @@ std::string one_config(const Common& c, const char* cmd) {
 }
 
 // Finds a plugin by name in any role.
-std::pair<Role, core::PluginInfo> find_any(PluginManager& pm, const std::string& name) {
-  for (Role r : kRoles) {
+std::pair<std::string, core::PluginInfo> find_any(PluginManager& pm, const std::string& name) {
+  for (const RoleInfo& r : roles()) {
     std::error_code ec;
     bool present = false;
     for (const auto& d : pm.dirs())
-      if (std::filesystem::exists(std::filesystem::path(d) / PluginManager::library_file(r, name), ec)) present = true;
-    if (present) return {r, pm.find(r, name)};
+      if (std::filesystem::exists(std::filesystem::path(d) / PluginManager::library_file(r.name, name), ec))
+        present = true;
+    if (present) return {r.name, pm.find(r.name, name)};
   }
   std::string names;
   for (const auto& p : pm.list_all()) names += (names.empty() ? "" : ", ") + p.name;
@@ -103,27 +101,6 @@ std::pair<Role, core::PluginInfo> find_any(PluginManager& pm, const std::string&
   }());
   throw Error("no plugin named '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
               " (found: " + names + ")");
-}
-
-void print_spec(std::ostream& os, const ParamSpec& spec, Role role) {
-  os << spec.name << " (" << role_section(role) << "): " << spec.description << "\n\nparameters:\n";
-  std::size_t w = 4;
-  for (const auto& d : spec.params()) w = std::max(w, d.name.size());
-  for (const auto& d : spec.params()) {
-    std::string def = d.default_value ? format_value(*d.default_value) : (d.required ? "(required)" : "(unset)");
-    os << "  " << std::left << std::setw(int(w)) << d.name << "  " << to_string(d.type) << ", default " << def
-       << (d.unit.empty() || d.unit == "1" ? "" : " " + d.unit) << "\n"
-       << "  " << std::string(w, ' ') << "  " << d.doc << "\n"
-       << "  " << std::string(w, ' ') << "  allowed: " << d.allowed()
-       << (d.fallback.empty() ? "" : "; falls back to " + d.fallback) << "\n";
-  }
-  os << "\nYAML template:\n" << role_section(role) << ":\n  plugin: " << spec.name << "\n";
-  for (const auto& d : spec.params()) {
-    std::string def = d.default_value ? format_value(*d.default_value) : "";
-    os << "  " << (d.default_value || d.required ? "" : "# ") << d.name << ": " << def
-       << (d.unit.empty() || d.unit == "1" || d.unit == "code" || def.empty() ? "" : " " + d.unit)
-       << "    # " << d.doc << "\n";
-  }
 }
 
 std::vector<double> parse_axis(const std::string& name, const std::string& text) {
@@ -181,6 +158,7 @@ int cmd_check(const std::vector<std::string>& args) {
   State state;
   core::initialise_state(modules, state, run.units, log);
   for (const auto& w : run.plugins->warnings()) std::cerr << "warning: " << w << "\n";
+  for (const auto& n : run.config.notes) std::cerr << "warning: " << n << "\n";
   std::cerr << o.config_file << ": ok (" << run.config.modules.size() << " modules, " << state.particles.size()
             << " particles)\n";
   return 0;
@@ -194,7 +172,7 @@ int cmd_plugins(const std::vector<std::string>& args) {
   std::cout << std::left << std::setw(22) << "name" << std::setw(20) << "role" << std::setw(9) << "version"
             << "description\n";
   for (const auto& p : all)
-    std::cout << std::setw(22) << p.name << std::setw(20) << role_section(p.role) << std::setw(9) << p.version
+    std::cout << std::setw(22) << p.name << std::setw(20) << p.role << std::setw(9) << p.version
               << p.description << "\n"
               << std::setw(51) << "" << p.path << "\n";
   for (const auto& w : pm.warnings()) std::cerr << "warning: " << w << "\n";
@@ -212,7 +190,7 @@ int cmd_describe(const std::vector<std::string>& args) {
   if (c.positional.size() != 1) throw UsageError("describe takes one plugin name: cloudfall describe sph");
   PluginManager pm(PluginManager::search_path(c.plugin_dirs, {}));
   auto [role, info] = find_any(pm, c.positional[0]);
-  print_spec(std::cout, info.descriptor->describe(), role);
+  core::describe_plugin(std::cout, info.descriptor->describe(), role);
   std::cout << "\nlibrary: " << info.path << " (version " << info.version << ", SDK " << info.sdk_version << ")\n";
   return 0;
 }
@@ -226,7 +204,8 @@ int cmd_tabulate(const std::vector<std::string>& args) {
   PluginManager pm(PluginManager::search_path(c.plugin_dirs, {}));
   auto [role, info] = find_any(pm, name);
   // The plugin's parameters: defaults, with --set NAME.key=value (or section.key=value) applied.
-  std::string yaml = std::string(role_section(role)) + ":\n  plugin: " + name + "\n";
+  const std::string section = role_info(role).section;
+  std::string yaml = section + ":\n  plugin: " + name + "\n";
   double mass = 1.0e4, length = 12.6;
   std::vector<std::pair<std::string, std::string>> axes_given;
   for (const auto& [k, v] : c.extra) {
@@ -237,11 +216,11 @@ int cmd_tabulate(const std::vector<std::string>& args) {
   std::vector<core::Override> ov;
   for (auto o : c.overrides) {
     auto dot = o.key.find('.');
-    if (o.key.substr(0, dot) == name) o.key = std::string(role_section(role)) + o.key.substr(dot);
+    if (o.key.substr(0, dot) == name) o.key = section + o.key.substr(dot);
     ov.push_back(o);
   }
   core::ConfigDocument doc = core::ConfigDocument::from_string(yaml, "tabulate", ov);
-  core::RunConfig cfg = doc.resolve([&](Role r, const std::string& n, const SourceLocation& w) {
+  core::RunConfig cfg = doc.resolve([&](const std::string& r, const std::string& n, const SourceLocation& w) {
     return pm.describe(r, n, w);
   });
   core::RunLog log;
@@ -249,7 +228,6 @@ int cmd_tabulate(const std::vector<std::string>& args) {
   ctx.units = UnitSystem::from_mass_length(mass * constants::M_sun, length * constants::parsec);
   ctx.log = &log;
   const core::ModuleSelection* sel = cfg.find(role);
-  std::unique_ptr<Module> dummy;
   Table table;
   auto run = [&](auto handle) {
     auto axes = handle->tabulate_axes();
@@ -271,11 +249,7 @@ int cmd_tabulate(const std::vector<std::string>& args) {
                          "): a list like 1,2,3 or lo:hi:count");
     table = handle->tabulate(values);
   };
-  switch (role) {
-    case Role::Eos: run(pm.create<Eos>(name, sel->params, ctx)); break;
-    case Role::Cooling: run(pm.create<Cooling>(name, sel->params, ctx)); break;
-    default: throw Error("plugin '" + name + "' (" + role_section(role) + ") has nothing to tabulate");
-  }
+  run(pm.create_module(role, name, sel->params, ctx));
   for (std::size_t k = 0; k < table.columns.size(); ++k) std::cout << (k ? "," : "") << table.columns[k];
   std::cout << "\n";
   for (const auto& row : table.rows) {

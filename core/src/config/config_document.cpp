@@ -17,16 +17,22 @@ namespace cloudfall::core {
 
 namespace {
 
-constexpr Role kRoles[] = {Role::InitialConditions, Role::Eos,        Role::Hydro,      Role::Gravity,
-                           Role::Cooling,           Role::Integrator, Role::Diagnostics};
 const char* const kCoreSections[] = {"run", "units", "output", "plugin_path"};
-
-bool is_list_role(Role r) { return r == Role::InitialConditions || r == Role::Cooling || r == Role::Diagnostics; }
 
 std::vector<std::string> top_level_keys() {
   std::vector<std::string> k(std::begin(kCoreSections), std::end(kCoreSections));
-  for (Role r : kRoles) k.push_back(role_section(r));
+  for (const RoleInfo& r : roles()) k.push_back(r.section);
   return k;
+}
+
+std::string list_roles_names() {
+  std::string s;
+  std::vector<std::string> names;
+  for (const RoleInfo& r : roles())
+    if (r.list) names.push_back(r.section);
+  for (std::size_t k = 0; k < names.size(); ++k)
+    s += (k == 0 ? "" : k + 1 == names.size() ? " and " : ", ") + names[k];
+  return s;
 }
 
 }  // namespace
@@ -60,9 +66,9 @@ Override parse_override(const std::string& text) {
   return Override{text.substr(0, eq), text.substr(eq + 1)};
 }
 
-const ModuleSelection* RunConfig::find(Role r) const {
+const ModuleSelection* RunConfig::find(const std::string& role) const {
   for (const auto& m : modules)
-    if (m.role == r) return &m;
+    if (m.role == role) return &m;
   return nullptr;
 }
 
@@ -162,12 +168,12 @@ std::vector<std::string> ConfigDocument::plugin_path() const {
 
 std::vector<ModuleSelection> ConfigDocument::selections() const {
   std::vector<ModuleSelection> out;
-  for (Role r : kRoles) {
-    const std::string name = role_section(r);
+  for (const RoleInfo& r : roles()) {
+    const std::string name = r.section;
     YAML::Node sec = impl_->root[name];
     if (!sec || sec.IsNull()) continue;
     std::vector<YAML::Node> items;
-    if (sec.IsSequence() && is_list_role(r))
+    if (sec.IsSequence() && r.list)
       for (const auto& n : sec) items.push_back(n);
     else
       items.push_back(sec);
@@ -178,7 +184,7 @@ std::vector<ModuleSelection> ConfigDocument::selections() const {
       std::string pname = plugin.as<std::string>();
       if (pname == "none" || pname == "off") continue;
       ModuleSelection sel;
-      sel.role = r;
+      sel.role = r.name;
       sel.plugin = pname;
       sel.location = impl_->loc(plugin, name + ".plugin");
       out.push_back(std::move(sel));
@@ -375,8 +381,20 @@ struct Resolver {
         fail(l, label + "." + d.name, "missing required key (" + d.doc + "; expected " + d.allowed() + ")");
       }
     }
+    out.bind(spec);
+    check_rules(spec, out, node, path, label);
     for (const auto& k : out.keys()) resolved[label + "." + k] = {out.value(k), out.location(k)};
     return out;
+  }
+
+  // The spec's rules between keys (ParamRule), each broken one reported at the key that breaks it.
+  void check_rules(const ParamSpec& spec, const Params& out, const YAML::Node& node, const std::string& path,
+                   const std::string& label) {
+    for (const auto& [key, message] : spec.broken_rules(out)) {
+      SourceLocation l = out.location(key);
+      if (l.line == 0 && l.origin.empty() && node) l = doc.loc(node, path);
+      fail(l, label + "." + key, message);
+    }
   }
 };
 
@@ -445,15 +463,15 @@ RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
     r.errors.push_back(e.what());
   }
 
-  for (Role role : kRoles) {
-    const std::string name = role_section(role);
+  for (const RoleInfo& role : roles()) {
+    const std::string name = role.section;
     YAML::Node sec = d.root[name];
     if (!sec || sec.IsNull()) continue;
     std::vector<std::pair<YAML::Node, std::string>> items;
     if (sec.IsSequence()) {
-      if (!is_list_role(role)) {
-        r.fail(d.loc(sec, name), name, "expected one module ({plugin: NAME, ...}); only initial_conditions, "
-                                       "cooling and diagnostics take a list");
+      if (!role.list) {
+        r.fail(d.loc(sec, name), name, "expected one module ({plugin: NAME, ...}); only " + list_roles_names() +
+                                           " take a list");
         continue;
       }
       for (std::size_t k = 0; k < sec.size(); ++k) items.push_back({sec[k], name + "." + std::to_string(k)});
@@ -477,17 +495,23 @@ RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
       }
       const std::string pname = plugin.Scalar();
       if (pname == "none" || pname == "off") {
-        if (item.size() > 1)
-          r.fail(d.loc(item, path), path, "plugin: " + pname + " takes no other keys");
+        if (item.size() > 1) {  // a role switched off (often by --set ROLE.plugin=none) drops its keys
+          std::string keys;
+          for (auto k = item.begin(); k != item.end(); ++k)
+            if (k->first.Scalar() != "plugin") keys += (keys.empty() ? "" : ", ") + k->first.Scalar();
+          std::string where = d.loc(item, path).str();
+          cfg.notes.push_back((where.empty() ? "" : where + ": ") + path + ": plugin: " + pname + " switches the " +
+                              role.name + " role off; its other keys are ignored (" + keys + ")");
+        }
         continue;
       }
       ModuleSelection sel;
-      sel.role = role;
+      sel.role = role.name;
       sel.plugin = pname;
       sel.location = d.loc(plugin, path + ".plugin");
       ParamSpec spec;
       try {
-        spec = lookup(role, pname, sel.location);
+        spec = lookup(role.name, pname, sel.location);
       } catch (const ConfigError& e) {
         r.errors.push_back(e.what());
         continue;
@@ -495,6 +519,17 @@ RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
       sel.params = r.section(item, spec, path, path, true);
       cfg.modules.push_back(std::move(sel));
     }
+  }
+
+  for (const RoleInfo& role : roles()) {
+    int count = 0;
+    const ModuleSelection* second = nullptr;
+    for (const auto& m : cfg.modules)
+      if (m.role == role.name && ++count == role.max_modules + 1) second = &m;
+    if (role.max_modules > 0 && count > role.max_modules)
+      r.fail(second->location, role.section,
+             std::to_string(count) + " modules, but a run takes at most " + std::to_string(role.max_modules) +
+                 " of the " + role.name + " role (" + role.doc + ")");
   }
 
   if (!r.errors.empty()) {
@@ -518,13 +553,13 @@ RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
     for (const auto& p : cfg.plugin_path) e << p;
     e << YAML::EndSeq;
   }
-  for (Role role : kRoles) {
+  for (const RoleInfo& role : roles()) {
     std::vector<const ModuleSelection*> mods;
     for (const auto& m : cfg.modules)
-      if (m.role == role) mods.push_back(&m);
+      if (m.role == role.name) mods.push_back(&m);
     if (mods.empty()) continue;
-    e << YAML::Key << role_section(role) << YAML::Value;
-    const bool list = mods.size() > 1 || d.root[role_section(role)].IsSequence();
+    e << YAML::Key << role.section << YAML::Value;
+    const bool list = mods.size() > 1 || d.root[role.section].IsSequence();
     if (list) e << YAML::BeginSeq;
     for (const auto* m : mods) emit_params(e, m->params, &m->plugin);
     if (list) e << YAML::EndSeq;

@@ -45,6 +45,8 @@ namespace {
 
 constexpr const char* kGas = "/PartType0";
 
+std::string type_group(ParticleType t) { return "/PartType" + std::to_string(static_cast<int>(t)); }
+
 // ---------------------------------------------------------------------------------------------
 // HDF5 plumbing
 
@@ -223,6 +225,40 @@ const FixedScalar kFixedScalars[] = {
 
 constexpr const char* kIdsName = "ParticleIDs";
 
+// The other particle types (/PartType1 ... /PartType5): the fields every particle has.
+struct CommonScalar {
+  const char* name;
+  std::vector<double> ParticleSet::*member;
+  const char* unit;
+  const char* description;
+};
+struct CommonVector {
+  const char* name;
+  std::vector<double> ParticleSet::*member[3];
+  const char* unit;
+  const char* description;
+};
+const CommonVector kCommonVectors[] = {
+    {"Coordinates", {&ParticleSet::x, &ParticleSet::y, &ParticleSet::z}, "code_length", "position"},
+    {"Velocities", {&ParticleSet::vx, &ParticleSet::vy, &ParticleSet::vz}, "code_velocity", "velocity"},
+    {"Acceleration", {&ParticleSet::ax, &ParticleSet::ay, &ParticleSet::az}, "code_acceleration",
+     "acceleration (gravity)"},
+};
+const CommonScalar kCommonScalars[] = {
+    {"Masses", &ParticleSet::m, "code_mass", "particle mass"},
+    {"Softening", &ParticleSet::h, "code_length", "gravitational softening (or accretion) length"},
+    {"Potential", &ParticleSet::phi, "code_specific_energy", "gravitational potential (specific)"},
+};
+
+bool is_common_name(const std::string& name) {
+  if (name == kIdsName) return true;
+  for (const auto& f : kCommonVectors)
+    if (name == f.name) return true;
+  for (const auto& f : kCommonScalars)
+    if (name == f.name) return true;
+  return false;
+}
+
 bool is_fixed_name(const std::string& name) {
   if (name == kIdsName) return true;
   for (const auto& f : kFixedVectors)
@@ -364,12 +400,18 @@ class SnapshotWriter {
     const std::string o = "/Header";
     Hid g = make_group(o.c_str());
     const hid_t h = g.get();
-    const std::uint64_t n = p.size();
-    if (n > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
-      throw Error(where(std::to_string(n) + " particles do not fit GADGET's NumPart_ThisFile (int32)"));
-    const std::int32_t this_file[6] = {static_cast<std::int32_t>(n), 0, 0, 0, 0, 0};
-    const std::uint32_t total[6] = {static_cast<std::uint32_t>(n & 0xffffffffu), 0, 0, 0, 0, 0};
-    const std::uint32_t high[6] = {static_cast<std::uint32_t>(n >> 32), 0, 0, 0, 0, 0};
+    std::int32_t this_file[6] = {0, 0, 0, 0, 0, 0};
+    std::uint32_t total[6] = {0, 0, 0, 0, 0, 0};
+    std::uint32_t high[6] = {0, 0, 0, 0, 0, 0};
+    for (ParticleType t : all_particle_types) {
+      const std::uint64_t n = p.of(t).size();
+      if (n > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
+        throw Error(where(std::to_string(n) + " particles do not fit GADGET's NumPart_ThisFile (int32)"));
+      const int k = static_cast<int>(t);
+      this_file[k] = static_cast<std::int32_t>(n);
+      total[k] = static_cast<std::uint32_t>(n & 0xffffffffu);
+      high[k] = static_cast<std::uint32_t>(n >> 32);
+    }
     const double mass_table[6] = {0, 0, 0, 0, 0, 0};  // 0: per-particle masses in Masses
     attr_double(h, o, "Time", meta.time);
     attr_int32s(h, o, "NumPart_ThisFile", this_file, 6);
@@ -408,7 +450,7 @@ class SnapshotWriter {
 
   void write_dataset(hid_t group, const DatasetInfo& info, const void* data, std::size_t n, hid_t file_type,
                      hid_t mem_type) {
-    const std::string o = std::string(kGas) + "/" + info.name;
+    const std::string o = group_name_ + "/" + info.name;
     const hsize_t dims[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(info.components)};
     Hid space(H5Screate_simple(info.components == 1 ? 1 : 2, dims, nullptr), H5Sclose);
     check_id(space.get(), where("cannot make the dataspace of dataset '" + o + "'"));
@@ -428,6 +470,7 @@ class SnapshotWriter {
   }
 
   void write_particles(const Particles& p, const UnitSystem& units, const std::vector<DatasetInfo>& extras) {
+    group_name_ = kGas;
     Hid g = make_group(kGas, true);
     const std::size_t n = p.size();
 
@@ -448,8 +491,38 @@ class SnapshotWriter {
     // registered fields: n * components values, particle-major (x0 y0 z0 x1 ...), i.e. N x 3
     for (const auto& e : extras)
       write_dataset(g.get(), e, p.field(e.name), n, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+    for (ParticleType t : all_particle_types)
+      if (t != ParticleType::Gas && !p.of(t).empty()) write_type(p.of(t), units);
   }
 
+  // /PartTypeN of a type other than gas: the common fields and that type's registered fields.
+  void write_type(const ParticleSet& q, const UnitSystem& units) {
+    group_name_ = type_group(q.type());
+    Hid g = make_group(group_name_.c_str(), true);
+    const std::size_t n = q.size();
+    write_dataset(g.get(), {kIdsName, 1, "1", 1.0, "particle identifier"}, q.id.data(), n, H5T_STD_I64LE,
+                  H5T_NATIVE_INT64);
+    std::vector<double> buf(3 * n);
+    for (const auto& f : kCommonVectors) {
+      for (int c = 0; c < 3; ++c) {
+        const std::vector<double>& v = q.*(f.member[c]);
+        for (std::size_t i = 0; i < n; ++i) buf[3 * i + c] = v[i];
+      }
+      write_dataset(g.get(), {f.name, 3, f.unit, unit_cgs_factor(f.unit, units), f.description}, buf.data(), n,
+                    H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+    }
+    for (const auto& f : kCommonScalars)
+      write_dataset(g.get(), {f.name, 1, f.unit, unit_cgs_factor(f.unit, units), f.description},
+                    (q.*(f.member)).data(), n, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+    for (const auto& f : q.extra_fields()) {
+      if (!f.output) continue;
+      if (is_common_name(f.name)) throw Error(where("registered field '" + f.name + "' clashes with a fixed field"));
+      write_dataset(g.get(), {f.name, f.components, f.unit, unit_cgs_factor(f.unit, units), f.doc},
+                    q.field(f.name), n, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+    }
+  }
+
+  std::string group_name_ = kGas;
   std::string path_, file_name_;
   Hid file_;
 };
@@ -581,7 +654,7 @@ class SnapshotReader {
   // Reads dataset /PartType0/<name> of shape N or N x components into `out` (n * components).
   void read_dataset(hid_t group, const std::string& name, std::size_t n, int components, hid_t mem_type,
                     void* out) const {
-    const std::string o = std::string(kGas) + "/" + name;
+    const std::string o = group_name_ + "/" + name;
     if (!has(o)) throw Error(where("missing dataset '" + o + "'"));
     Hid d(check_id(H5Dopen2(group, name.c_str(), H5P_DEFAULT), where("cannot open dataset '" + o + "'")), H5Dclose);
     Hid space(H5Dget_space(d.get()), H5Sclose);
@@ -614,12 +687,12 @@ class SnapshotReader {
       names.clear();
       idx = 0;
       check_status(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect, &names),
-                   where(std::string("cannot list '") + kGas + "'"));
+                   where("cannot list '" + group_name_ + "'"));
     }
     std::vector<FieldInfo> fields;
     for (const auto& name : names) {
-      if (is_fixed_name(name)) continue;
-      const std::string o = std::string(kGas) + "/" + name;
+      if (group_name_ == kGas ? is_fixed_name(name) : is_common_name(name)) continue;
+      const std::string o = group_name_ + "/" + name;
       Hid d(check_id(H5Dopen2(group, name.c_str(), H5P_DEFAULT), where("cannot open dataset '" + o + "'")), H5Dclose);
       Hid space(H5Dget_space(d.get()), H5Sclose);
       const int rank = H5Sget_simple_extent_ndims(space.get());
@@ -661,6 +734,7 @@ class SnapshotReader {
     Hid config = open_group("/Config");
     meta.config_yaml = read_string(config.get(), "/Config", "yaml");
 
+    group_name_ = kGas;
     Hid gas = open_group(kGas);
     const hid_t g = gas.get();
     const std::vector<FieldInfo> extras = registered_fields(g);
@@ -683,7 +757,32 @@ class SnapshotReader {
     }
     for (const auto& f : kFixedScalars) read_dataset(g, f.name, n, 1, H5T_NATIVE_DOUBLE, (p.*(f.member)).data());
     for (const auto& f : extras) read_dataset(g, f.name, n, f.components, H5T_NATIVE_DOUBLE, p.field(f.name));
+    for (ParticleType t : all_particle_types) {
+      const auto k = static_cast<std::size_t>(t);
+      const std::size_t nt = static_cast<std::size_t>(total[k]) + (static_cast<std::size_t>(high[k]) << 32);
+      if (t != ParticleType::Gas && nt > 0) read_type(p.of(t), nt);
+    }
     return meta;
+  }
+
+  void read_type(ParticleSet& q, std::size_t n) const {
+    group_name_ = type_group(q.type());
+    Hid grp = open_group(group_name_.c_str());
+    const hid_t g = grp.get();
+    const std::vector<FieldInfo> extras = registered_fields(g);
+    for (const auto& f : extras) q.declare(f);
+    q.resize(n);
+    read_dataset(g, kIdsName, n, 1, H5T_NATIVE_INT64, q.id.data());
+    std::vector<double> buf(3 * n);
+    for (const auto& f : kCommonVectors) {
+      read_dataset(g, f.name, n, 3, H5T_NATIVE_DOUBLE, buf.data());
+      for (int c = 0; c < 3; ++c) {
+        std::vector<double>& v = q.*(f.member[c]);
+        for (std::size_t i = 0; i < n; ++i) v[i] = buf[3 * i + c];
+      }
+    }
+    for (const auto& f : kCommonScalars) read_dataset(g, f.name, n, 1, H5T_NATIVE_DOUBLE, (q.*(f.member)).data());
+    for (const auto& f : extras) read_dataset(g, f.name, n, f.components, H5T_NATIVE_DOUBLE, q.field(f.name));
   }
 
   std::map<std::string, SnapshotAttribute> attributes(const std::string& object) const {
@@ -723,6 +822,7 @@ class SnapshotReader {
 
  private:
   std::string path_;
+  mutable std::string group_name_ = kGas;  // the /PartTypeN being read, for messages
   Hid file_;
 };
 

@@ -49,8 +49,8 @@ std::vector<std::string> PluginManager::search_path(const std::vector<std::strin
   return out;
 }
 
-std::string PluginManager::library_file(Role role, const std::string& name) {
-  return std::string("libcf_") + role_prefix(role) + "_" + name + ".so";
+std::string PluginManager::library_file(const std::string& role, const std::string& name) {
+  return "libcf_" + role_info(role).prefix + "_" + name + ".so";
 }
 
 PluginManager::Loaded PluginManager::load(const std::string& path) {
@@ -80,6 +80,13 @@ PluginManager::Loaded PluginManager::load(const std::string& path) {
     throw Error("plugin '" + pname + "' (" + path + ") was built with _GLIBCXX_USE_CXX11_ABI=" +
                 std::to_string(st.cxx11_abi) + ", this host with " + std::to_string(_GLIBCXX_USE_CXX11_ABI) +
                 ": rebuild it with the same compiler settings");
+  if (!st.role || !find_role(st.role))
+    throw Error("plugin '" + pname + "' (" + path + ") plays the role '" + (st.role ? st.role : "?") +
+                "', which this host does not know (roles: " + [] {
+                  std::string l;
+                  for (const auto& r : roles()) l += (l.empty() ? "" : ", ") + r.name;
+                  return l;
+                }() + ")");
   const std::string symbol = "cloudfall_register_abi" + std::to_string(sdk_abi);
   if (!lib->has(symbol)) throw Error(path + ": the plugin exports no " + symbol + " registration function");
   const PluginDescriptor* d = nullptr;
@@ -106,9 +113,9 @@ PluginManager::Loaded PluginManager::load(const std::string& path) {
   return l;
 }
 
-std::vector<std::string> PluginManager::names_of_role(Role role) {
+std::vector<std::string> PluginManager::names_of_role(const std::string& role) {
   std::set<std::string> names;
-  const std::string prefix = std::string("libcf_") + role_prefix(role) + "_";
+  const std::string prefix = "libcf_" + role_info(role).prefix + "_";
   for (const auto& dir : dirs_) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) continue;
@@ -121,7 +128,8 @@ std::vector<std::string> PluginManager::names_of_role(Role role) {
   return {names.begin(), names.end()};
 }
 
-const PluginInfo& PluginManager::find(Role role, const std::string& name, const SourceLocation& where) {
+const PluginInfo& PluginManager::find(const std::string& role, const std::string& name, const SourceLocation& where) {
+  const std::string section = role_info(role).section;
   const std::string file = library_file(role, name);
   std::vector<std::string> hits;
   for (const auto& dir : dirs_) {
@@ -131,10 +139,10 @@ const PluginInfo& PluginManager::find(Role role, const std::string& name, const 
   }
   if (hits.empty()) {
     auto names = names_of_role(role);
-    std::string msg = prefix_where(where) + role_section(role) + ".plugin: unknown plugin '" + name + "'";
+    std::string msg = prefix_where(where) + section + ".plugin: unknown plugin '" + name + "'";
     std::string near = nearest_word(name, names);
     if (!near.empty()) msg += "; did you mean '" + near + "'?";
-    msg += "\n  available " + std::string(role_section(role)) + " plugins: ";
+    msg += "\n  available " + section + " plugins: ";
     if (names.empty()) msg += "(none found)";
     for (std::size_t k = 0; k < names.size(); ++k) msg += (k ? ", " : "") + names[k];
     msg += ", none\n  searched (for " + file + "):";
@@ -154,14 +162,14 @@ const PluginInfo& PluginManager::find(Role role, const std::string& name, const 
   }
   if (l.info.role != role)
     throw ConfigError(prefix_where(where) + "plugin '" + name + "' (" + hits.front() + ") plays the " +
-                      role_section(l.info.role) + " role, not " + role_section(role));
+                      l.info.role + " role, not " + role);
   if (l.info.name != name)
     throw ConfigError(prefix_where(where) + hits.front() + " calls itself '" + l.info.name + "', expected '" + name +
                       "' from its file name");
   return loaded_.at(hits.front()).info;
 }
 
-ParamSpec PluginManager::describe(Role role, const std::string& name, const SourceLocation& where) {
+ParamSpec PluginManager::describe(const std::string& role, const std::string& name, const SourceLocation& where) {
   const PluginInfo& info = find(role, name, where);
   try {
     return info.descriptor->describe();
@@ -196,14 +204,20 @@ std::vector<PluginInfo> PluginManager::list_all() {
       }
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const PluginInfo& a, const PluginInfo& b) {
-    return static_cast<int>(a.role) < static_cast<int>(b.role);
-  });
+  auto rank = [](const std::string& role) {
+    const auto& all = roles();
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (all[k].name == role) return k;
+    return all.size();
+  };
+  std::stable_sort(out.begin(), out.end(),
+                   [&](const PluginInfo& a, const PluginInfo& b) { return rank(a.role) < rank(b.role); });
   return out;
 }
 
 std::pair<std::shared_ptr<boost::dll::shared_library>, Module*> PluginManager::instantiate(
-    Role role, const std::string& name, const Params& params, const RunContext& ctx, const SourceLocation& where) {
+    const std::string& role, const std::string& name, const Params& params, const RunContext& ctx,
+    const SourceLocation& where) {
   const PluginInfo& info = find(role, name, where);
   Module* m = nullptr;
   try {
@@ -214,6 +228,21 @@ std::pair<std::shared_ptr<boost::dll::shared_library>, Module*> PluginManager::i
     throw Error("plugin '" + name + "' failed while being created: " + e.what());
   }
   return {loaded_.at(info.path).lib, m};
+}
+
+}  // namespace cloudfall::core
+
+namespace cloudfall::core {
+
+ModuleHandle<Module> PluginManager::create_module(const std::string& role, const std::string& name,
+                                                  const Params& params, const RunContext& ctx,
+                                                  const SourceLocation& where) {
+  auto [lib, module] = instantiate(role, name, params, ctx, where);
+  std::unique_ptr<Module> owned(module);
+  const RoleInfo& info = role_info(role);
+  if (!owned || !info.is_instance(owned.get()))
+    throw Error("plugin '" + name + "' does not implement the " + role + " role's class");
+  return ModuleHandle<Module>(std::move(lib), std::move(owned), name);
 }
 
 }  // namespace cloudfall::core

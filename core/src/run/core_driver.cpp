@@ -4,60 +4,101 @@
 #include <cmath>
 #include <limits>
 
+#include "cloudfall_core/state_control.hpp"
+
 namespace cloudfall::core {
+
+namespace {
+
+double mass_weighted_rate(const Particles& p) {
+  const std::size_t n = p.size();
+  double sum = 0;
+#pragma omp parallel for reduction(+ : sum) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) sum += p.m[i] * p.dudt[i];
+  return sum;
+}
+
+}  // namespace
+
+CoreDriver::CoreDriver(ModuleSet& modules) : m_(modules) {
+  for (const RoleInfo& r : roles())
+    for (Stage st : r.stages)
+      for (const auto& lm : m_.modules)
+        if (lm.role == r.name) schedule_[static_cast<std::size_t>(st)].emplace_back(lm.name(), lm.get());
+  eos_ = m_.first<Eos>();
+  cooling_ = m_.first<Cooling>();
+}
+
+void CoreDriver::run_stage(Stage st, State& s) {
+  for (const auto& [name, mod] : schedule_[static_cast<std::size_t>(st)])
+    stage(name, stage_name(st), s, [&, mod = mod] { mod->run_stage(st, s); });
+}
 
 void CoreDriver::evaluate(State& s) {
   Particles& p = s.particles;
-  const std::size_t n = p.size();
+  for (ParticleSet* set : p.massive_sets()) {
+    const std::size_t n = set->size();
+    double *ax = set->ax.data(), *ay = set->ay.data(), *az = set->az.data(), *phi = set->phi.data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.ax[i] = p.ay[i] = p.az[i] = 0.0;
-    p.dudt[i] = 0.0;
-    p.phi[i] = 0.0;
+    for (std::size_t i = 0; i < n; ++i) ax[i] = ay[i] = az[i] = phi[i] = 0.0;
   }
-  if (m_.hydro) stage(m_.hydro.name(), "density", s, [&] { m_.hydro->density(s); });
-  if (m_.eos) stage(m_.eos.name(), "update", s, [&] { m_.eos->update(s); });
-  if (m_.hydro) stage(m_.hydro.name(), "forces", s, [&] { m_.hydro->forces(s); });
-  if (m_.gravity) stage(m_.gravity.name(), "accelerations", s, [&] { m_.gravity->accelerations(s); });
+  std::fill(p.dudt.begin(), p.dudt.end(), 0.0);
+  for (Stage st : kEvaluationStages) {
+    if (st == Stage::Sources) {
+      // What the sources add to sum m du/dt is energy from outside the gas: booked in e_rad.
+      if (schedule_[static_cast<std::size_t>(st)].empty()) {
+        source_power_ = 0;
+        continue;
+      }
+      const double before = mass_weighted_rate(p);
+      run_stage(st, s);
+      source_power_ = mass_weighted_rate(p) - before;
+    } else {
+      run_stage(st, s);
+    }
+  }
 }
 
-bool CoreDriver::evolves_energy() const { return m_.eos && m_.eos->evolves_energy(); }
+bool CoreDriver::evolves_energy() const { return eos_ && eos_->evolves_energy(); }
 
-void CoreDriver::energy_update(State& s, double dt) {
+void CoreDriver::energy_update(State& s, const double* u_start, double dt) {
   if (!evolves_energy()) return;
   Particles& p = s.particles;
   const std::size_t n = p.size();
-  if (!m_.cooling.empty()) {
-    for (auto& c : m_.cooling) stage(c.name(), "energy_update", s, [&] { c->energy_update(s, dt); });
-    // The radiated energy: what the SPH heating would have given minus what the solve kept (eq. 5.1).
-    double radiated = 0;
-#pragma omp parallel for reduction(+ : radiated) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) radiated += p.m[i] * (s.u_start[i] + dt * p.dudt[i] - p.u[i]);
-    s.e_rad += radiated;
-    s.e_rad_last_step = radiated;
+  double lost = 0;
+  if (cooling_) {
+    const std::string name = m_.find(cooling_)->name();
+    stage(name, "energy_update", s, [&] { cooling_->energy_update(s, u_start, dt); });
+    // The radiated energy: what the explicit rates would have given minus what the solve kept (eq. 5.1).
+#pragma omp parallel for reduction(+ : lost) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) lost += p.m[i] * (u_start[i] + dt * p.dudt[i] - p.u[i]);
   } else {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) p.u[i] = s.u_start[i] + dt * p.dudt[i];
+    for (std::size_t i = 0; i < n; ++i) p.u[i] = u_start[i] + dt * p.dudt[i];
   }
+  StateControl::add_radiated(s, lost - dt * source_power_);
 }
 
 void CoreDriver::after_drift(State& s) {
   Particles& p = s.particles;
   const Domain& d = p.domain;
   if (!d.any_periodic()) return;
-  double* c[3] = {p.x.data(), p.y.data(), p.z.data()};
-  const std::size_t n = p.size();
-  for (int k = 0; k < 3; ++k) {
-    if (!d.periodic[k]) continue;
-    const double lo = d.lo[k], L = d.length(k);
+  for (ParticleSet* set : p.massive_sets()) {
+    double* c[3] = {set->x.data(), set->y.data(), set->z.data()};
+    const std::size_t n = set->size();
+    for (int k = 0; k < 3; ++k) {
+      if (!d.periodic[k]) continue;
+      const double lo = d.lo[k], L = d.length(k);
+      double* ck = c[k];
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) c[k][i] -= L * std::floor((c[k][i] - lo) / L);
+      for (std::size_t i = 0; i < n; ++i) ck[i] -= L * std::floor((ck[i] - lo) / L);
+    }
   }
 }
 
 void CoreDriver::initialise(State& s) {
-  if (m_.hydro) stage(m_.hydro.name(), "density", s, [&] { m_.hydro->density(s); });
-  if (m_.eos) stage(m_.eos.name(), "initialise", s, [&] { m_.eos->initialise(s); });
+  run_stage(Stage::Density, s);
+  if (eos_) stage(m_.find(eos_)->name(), "initialise", s, [&] { eos_->initialise(s); });
   Particles& p = s.particles;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::isnan(p.u[i])) p.u[i] = 0.0;  // no EOS: gravity-only run
@@ -68,7 +109,7 @@ double CoreDriver::dt_limit(const State& s, std::string* limiter) const {
   double dt = std::numeric_limits<double>::infinity();
   for (const auto& [name, mod] : m_.all()) {
     double d = std::numeric_limits<double>::infinity();
-    stage(name, "dt_limit", s, [&] { d = mod->dt_limit(s); });
+    stage(name, "dt_limit", s, [&, mod = mod] { d = mod->dt_limit(s); });
     if (!(d > 0)) throw Error("plugin '" + name + "' asked for a time step of " + std::to_string(d));
     if (d < dt) {
       dt = d;

@@ -63,6 +63,33 @@ Totals compute_totals(const State& s, const DiagnosticView& v) {
     tmax = std::max(tmax, p.T[i]);
     if (p.h[i] > 0) hmin = std::min(hmin, p.h[i]);
   }
+  // The other particle types: kinetic and potential energy, momentum and angular momentum.
+  for (ParticleType type : all_particle_types) {
+    if (type == ParticleType::Gas) continue;
+    const ParticleSet& q = p.of(type);
+    const std::size_t nq = q.size();
+    if (nq == 0) continue;
+    const DiagnosticView::Set& o = v.other[static_cast<int>(type)];
+    const double* qx = o.x ? o.x : q.x.data();
+    const double* qy = o.y ? o.y : q.y.data();
+    const double* qz = o.z ? o.z : q.z.data();
+    const double* qvx = o.vx ? o.vx : q.vx.data();
+    const double* qvy = o.vy ? o.vy : q.vy.data();
+    const double* qvz = o.vz ? o.vz : q.vz.data();
+    for (std::size_t i = 0; i < nq; ++i) {
+      const double m = q.m[i];
+      const double v2 = qvx[i] * qvx[i] + qvy[i] * qvy[i] + qvz[i] * qvz[i];
+      ek += 0.5 * m * v2;
+      ep += 0.5 * m * q.phi[i];
+      px += m * qvx[i];
+      py += m * qvy[i];
+      pz += m * qvz[i];
+      lx += m * (qy[i] * qvz[i] - qz[i] * qvy[i]);
+      ly += m * (qz[i] * qvx[i] - qx[i] * qvz[i]);
+      lz += m * (qx[i] * qvy[i] - qy[i] * qvx[i]);
+      smv += m * std::sqrt(v2);
+    }
+  }
   Totals t;
   t.e_kin = ek;
   t.e_therm = et;
@@ -74,7 +101,7 @@ Totals compute_totals(const State& s, const DiagnosticView& v) {
   t.t_max = n ? tmax : 0;
   t.h_min = std::isfinite(hmin) ? hmin : 0;
   t.sum_m_abs_v = smv;
-  t.e_rad = s.e_rad - (1.0 - v.step_fraction) * s.e_rad_last_step;
+  t.e_rad = s.e_rad() - (1.0 - v.step_fraction) * s.e_rad_last_step();
   return t;
 }
 
@@ -89,7 +116,7 @@ void StatsWriter::open(const std::string& path, const std::vector<std::string>& 
 }
 
 void StatsWriter::write(const State& s, const Totals& t, double wall_s) {
-  out_ << s.step << "," << s.time << "," << s.dt << "," << t.e_kin << "," << t.e_therm << "," << t.e_pot << ","
+  out_ << s.step() << "," << s.time() << "," << s.dt() << "," << t.e_kin << "," << t.e_therm << "," << t.e_pot << ","
        << t.e_rad << "," << (t.e_kin + t.e_therm + t.e_pot) << "," << t.p[0] << "," << t.p[1] << "," << t.p[2]
        << "," << t.l[0] << "," << t.l[1] << "," << t.l[2] << "," << t.rho_max << "," << t.t_min << "," << t.t_max
        << "," << t.h_min << "," << wall_s;

@@ -13,6 +13,7 @@
 
 #include "cloudfall_core/run_log.hpp"
 #include "cloudfall_core/snapshot.hpp"
+#include "cloudfall_core/state_control.hpp"
 #include "core_driver.hpp"
 
 namespace fs = std::filesystem;
@@ -63,14 +64,14 @@ void check_output_dir(const fs::path& dir, bool overwrite, const Params& out) {
 
 std::vector<std::pair<std::string, Module*>> ModuleSet::all() const {
   std::vector<std::pair<std::string, Module*>> v;
-  for (const auto& m : initial_conditions) v.emplace_back(m.name(), m.get());
-  if (eos) v.emplace_back(eos.name(), eos.get());
-  if (hydro) v.emplace_back(hydro.name(), hydro.get());
-  if (gravity) v.emplace_back(gravity.name(), gravity.get());
-  for (const auto& m : cooling) v.emplace_back(m.name(), m.get());
-  if (integrator) v.emplace_back(integrator.name(), integrator.get());
-  for (const auto& m : diagnostics) v.emplace_back(m.name(), m.get());
+  for (const auto& m : modules) v.emplace_back(m.name(), m.get());
   return v;
+}
+
+const LoadedModule* ModuleSet::find(const Module* mod) const {
+  for (const auto& m : modules)
+    if (m.get() == mod) return &m;
+  return nullptr;
 }
 
 PreparedRun prepare_run(const RunOptions& o) {
@@ -80,28 +81,26 @@ PreparedRun prepare_run(const RunOptions& o) {
   PreparedRun run;
   run.plugins = std::make_unique<PluginManager>(PluginManager::search_path(o.plugin_dirs, doc.plugin_path()));
   PluginManager& pm = *run.plugins;
-  run.config = doc.resolve([&](Role r, const std::string& name, const SourceLocation& where) {
+  run.config = doc.resolve([&](const std::string& r, const std::string& name, const SourceLocation& where) {
     return pm.describe(r, name, where);
   });
-  if (!run.config.find(Role::Integrator)) {
+  if (!run.config.find(Integrator::role)) {
     ModuleSelection sel;
-    sel.role = Role::Integrator;
+    sel.role = Integrator::role;
     sel.plugin = kDefaultIntegrator;
-    ParamSpec spec = pm.describe(Role::Integrator, sel.plugin);
-    Params p(role_section(Role::Integrator));
+    ParamSpec spec = pm.describe(Integrator::role, sel.plugin);
+    Params p(Integrator::role);
     for (const auto& d : spec.params()) {
       if (d.default_value) p.set(d.name, *d.default_value, SourceLocation{"", 0, 0, "default"}, false);
       else if (d.required) throw ConfigError("the default integrator needs '" + d.name + "'; add an integrator section");
     }
+    p.bind(spec);
     sel.params = p;
     run.config.modules.push_back(sel);
   }
-  if (!run.config.find(Role::InitialConditions))
+  if (!run.config.find(InitialConditions::role))
     throw ConfigError(o.config_file + ": no initial_conditions section: a run needs particles (e.g. "
                       "initial_conditions: {plugin: random_sphere, particles: 4000})");
-  int ncool = 0;
-  for (const auto& m : run.config.modules) ncool += m.role == Role::Cooling;
-  if (ncool > 1) throw ConfigError(o.config_file + ": cooling: one cooling module at a time (its solve is implicit)");
   run.units = UnitSystem::from_mass_length(run.config.units.get<double>("mass") * constants::M_sun,
                                            run.config.units.get<double>("length") * constants::parsec);
   return run;
@@ -116,22 +115,11 @@ ModuleSet create_modules(PreparedRun& run, Log& log) {
   ctx.config_dir = run.config.dir;
   ModuleSet ms;
   PluginManager& pm = *run.plugins;
-  for (const auto& m : run.config.modules) {
-    switch (m.role) {
-      case Role::InitialConditions:
-        ms.initial_conditions.push_back(pm.create<InitialConditions>(m.plugin, m.params, ctx, m.location));
-        break;
-      case Role::Eos: ms.eos = pm.create<Eos>(m.plugin, m.params, ctx, m.location); break;
-      case Role::Hydro: ms.hydro = pm.create<Hydro>(m.plugin, m.params, ctx, m.location); break;
-      case Role::Gravity: ms.gravity = pm.create<Gravity>(m.plugin, m.params, ctx, m.location); break;
-      case Role::Cooling: ms.cooling.push_back(pm.create<Cooling>(m.plugin, m.params, ctx, m.location)); break;
-      case Role::Integrator: ms.integrator = pm.create<Integrator>(m.plugin, m.params, ctx, m.location); break;
-      case Role::Diagnostics:
-        ms.diagnostics.push_back(pm.create<Diagnostics>(m.plugin, m.params, ctx, m.location));
-        break;
-    }
-  }
-  if (!ms.cooling.empty() && !ms.eos)
+  // In role order (the registry's), list order within a role.
+  for (const RoleInfo& r : roles())
+    for (const auto& m : run.config.modules)
+      if (m.role == r.name) ms.modules.push_back({m.role, pm.create_module(m.role, m.plugin, m.params, ctx, m.location)});
+  if (ms.first<Cooling>() && !ms.first<Eos>())
     throw ConfigError(run.config.file + ": cooling needs an equation of state (add an eos section)");
   return ms;
 }
@@ -147,12 +135,13 @@ class Simulation {
   void write_snapshot();
   void log_row(double wall);
   void progress(double wall, bool force);
-  DiagnosticView view() const { return ms_.integrator->diagnostic_view(); }
+  DiagnosticView view() const { return integrator_->diagnostic_view(); }
 
   PreparedRun& run_;
   const RunOptions& opts_;
   RunLog log_;
   ModuleSet ms_;
+  Integrator* integrator_ = nullptr;
   State s_;
   fs::path dir_;
   StatsWriter stats_;
@@ -167,8 +156,8 @@ class Simulation {
 
 void Simulation::write_snapshot() {
   SnapshotMeta meta;
-  meta.time = s_.time;
-  meta.step = s_.step;
+  meta.time = s_.time();
+  meta.step = s_.step();
   meta.config_yaml = run_.config.resolved_yaml;
   meta.units = s_.units;
   meta.code_version = CLOUDFALL_VERSION;
@@ -183,12 +172,13 @@ void Simulation::progress(double w, bool force) {
   last_progress_wall_ = w;
   const double end = run_.config.run.get<double>("end_time");
   const long long max_steps = run_.config.run.get<long long>("max_steps");
-  const double frac = std::max(end > 0 ? s_.time / end : 1.0, max_steps > 0 ? double(s_.step) / max_steps : 1.0);
+  const double frac =
+      std::max(end > 0 ? s_.time() / end : 1.0, max_steps > 0 ? double(s_.step()) / max_steps : 1.0);
   const double eta = frac > 0 ? w * (1 - frac) / frac : NAN;
   Totals t = compute_totals(s_, view());
   const double e = t.e_kin + t.e_therm + t.e_pot;
   std::ostringstream os;
-  os << "step " << s_.step << "  t " << fmt("%.5g", s_.time) << "  dt " << fmt("%.3g", s_.dt) << "  E "
+  os << "step " << s_.step() << "  t " << fmt("%.5g", s_.time()) << "  dt " << fmt("%.3g", s_.dt()) << "  E "
      << fmt("%.6g", e) << "  rho_max " << fmt("%.4g", t.rho_max) << "  wall " << duration(w) << "  left "
      << duration(eta);
   log_.progress(os.str());
@@ -218,7 +208,10 @@ int Simulation::execute() {
   log_.info("cloudfall " CLOUDFALL_VERSION ": " + cfg.file + " -> " + dir_.string() + " (" +
             std::to_string(omp_get_max_threads()) + " threads)");
   for (const auto& w : run_.plugins->warnings()) log_.warn(w);
+  for (const auto& n : cfg.notes) log_.warn(n);
   ms_ = create_modules(run_, log_);
+  integrator_ = ms_.first<Integrator>();
+  StateControl::set_output_dir(s_, dir_.string());
 
   t0_ = std::chrono::steady_clock::now();
   initialise_state(ms_, s_, run_.units, log_);
@@ -240,31 +233,31 @@ int Simulation::execute() {
   double next_snap = interval > 0 ? interval : std::numeric_limits<double>::infinity();
   bool wrote_last = true;
   progress(wall(), true);
-  while (s_.step < max_steps && s_.time < end * (1 - 1e-12)) {
+  while (s_.step() < max_steps && s_.time() < end * (1 - 1e-12)) {
     std::string limiter = "run.dt_max";
-    double dt = driver.dt_limit(s_, &limiter) * ms_.integrator->dt_factor();
+    double dt = driver.dt_limit(s_, &limiter) * integrator_->dt_factor();
     if (dt_max < dt) { dt = dt_max; limiter = "run.dt_max"; }
     if (!std::isfinite(dt))
       throw ConfigError(cfg.file + ": run.dt_max: no module limits the time step; set run.dt_max (code units)");
     const double stop = std::min(end, next_snap);
-    if (s_.time + dt >= stop * (1 - 1e-12)) dt = stop - s_.time;  // land exactly on outputs
-    else if (s_.time + 1.5 * dt > stop) dt = 0.5 * (stop - s_.time);  // avoid a sliver step
+    if (s_.time() + dt >= stop * (1 - 1e-12)) dt = stop - s_.time();  // land exactly on outputs
+    else if (s_.time() + 1.5 * dt > stop) dt = 0.5 * (stop - s_.time());  // avoid a sliver step
     if (dt < dt_min)
       throw Error("time step " + fmt("%.3g", dt) + " (limited by " + limiter + ") fell below run.dt_min = " +
-                  fmt("%.3g", dt_min) + " at t = " + fmt("%.6g", s_.time));
-    s_.dt = dt;
-    stage(ms_.integrator.name(), "step", s_, [&] { ms_.integrator->step(s_, driver, dt); });
-    s_.time += dt;
-    ++s_.step;
-    for (auto& d : ms_.diagnostics) stage(d.name(), "analyse", s_, [&] { d->analyse(s_, dir_.string()); });
+                  fmt("%.3g", dt_min) + " at t = " + fmt("%.6g", s_.time()));
+    StateControl::set_dt(s_, dt);
+    stage(ms_.find(integrator_)->name(), "step", s_, [&] { integrator_->step(s_, driver, dt); });
+    StateControl::advance(s_, dt);
+    driver.run_stage(Stage::AfterStep, s_);
+    driver.run_stage(Stage::Analyse, s_);
     const double w = wall();
-    if (s_.step % log_every == 0) log_row(w);
+    if (s_.step() % log_every == 0) log_row(w);
     wrote_last = false;
-    if (s_.time >= next_snap * (1 - 1e-12)) {
+    if (s_.time() >= next_snap * (1 - 1e-12)) {
       write_snapshot();
       stats_.flush();
       wrote_last = true;
-      while (next_snap <= s_.time * (1 + 1e-12)) next_snap += interval;
+      while (next_snap <= s_.time() * (1 + 1e-12)) next_snap += interval;
       progress(w, true);
     } else {
       progress(w, false);
@@ -273,18 +266,19 @@ int Simulation::execute() {
       if (!std::isfinite(s_.particles.x[i]) || !std::isfinite(s_.particles.u[i])) {
         write_snapshot();
         throw Error("particle " + std::to_string(s_.particles.id[i]) + " has a non-finite position or energy at step " +
-                    std::to_string(s_.step) + "; the state was written to the last snapshot for inspection");
+                    std::to_string(s_.step()) + "; the state was written to the last snapshot for inspection");
       }
     }
   }
-  if (s_.step % log_every != 0) log_row(wall());
+  if (s_.step() % log_every != 0) log_row(wall());
   if (!wrote_last) write_snapshot();
   stats_.flush();
   for (const auto& [name, mod] : ms_.all()) stage(name, "finish", s_, [&] { mod->finish(s_); });
   Totals t = compute_totals(s_, view());
   const double e = t.e_kin + t.e_therm + t.e_pot;
   progress(wall(), true);
-  log_.info("done: " + std::to_string(s_.step) + " steps to t = " + fmt("%.6g", s_.time) + " in " + duration(wall()) +
+  log_.info("done: " + std::to_string(s_.step()) + " steps to t = " + fmt("%.6g", s_.time()) + " in " +
+            duration(wall()) +
             "; " + std::to_string(snap_index_) + " snapshots; energy change (E + E_rad - E0)/|E0| = " +
             fmt("%.3e", e0_ != 0 ? (e + t.e_rad - e0_) / std::abs(e0_) : 0.0));
   return 0;
@@ -297,10 +291,11 @@ void initialise_state(ModuleSet& ms, State& s, const UnitSystem& units, Log& log
   s.log = &log;
   for (const auto& [name, mod] : ms.all()) stage(name, "declare_fields", s, [&] { mod->declare_fields(s.particles); });
   ParticleBuilder builder(s.particles);
-  for (auto& ic : ms.initial_conditions) stage(ic.name(), "generate", s, [&] { ic->generate(builder, s); });
-  if (s.particles.size() == 0) throw Error("the initial conditions made no particles");
-  s.eos = ms.eos.get();
-  s.cooling = ms.cooling.empty() ? nullptr : ms.cooling.front().get();
+  for (auto& [name, ic] : ms.all_of<InitialConditions>())
+    stage(name, "generate", s, [&, ic = ic] { ic->generate(builder, s); });
+  if (s.particles.total_size() == 0) throw Error("the initial conditions made no particles");
+  s.eos = ms.first<Eos>();
+  s.cooling = ms.first<Cooling>();
   for (const auto& [name, mod] : ms.all()) stage(name, "setup", s, [&] { mod->setup(s); });
   log.info("particles: " + std::to_string(s.particles.size()) + "; units: M = " + fmt("%.4g", s.units.mass_g) +
            " g, R = " + fmt("%.4g", s.units.length_cm) + " cm, tau = " + fmt("%.4g", s.units.time_s / constants::year) +

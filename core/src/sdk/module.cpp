@@ -5,32 +5,6 @@
 
 namespace cloudfall {
 
-const char* role_section(Role r) {
-  switch (r) {
-    case Role::InitialConditions: return "initial_conditions";
-    case Role::Eos: return "eos";
-    case Role::Hydro: return "hydro";
-    case Role::Gravity: return "gravity";
-    case Role::Cooling: return "cooling";
-    case Role::Integrator: return "integrator";
-    case Role::Diagnostics: return "diagnostics";
-  }
-  return "unknown";
-}
-
-const char* role_prefix(Role r) {
-  switch (r) {
-    case Role::InitialConditions: return "ic";
-    case Role::Eos: return "eos";
-    case Role::Hydro: return "hydro";
-    case Role::Gravity: return "gravity";
-    case Role::Cooling: return "cooling";
-    case Role::Integrator: return "integrator";
-    case Role::Diagnostics: return "diagnostics";
-  }
-  return "unknown";
-}
-
 Module::~Module() = default;
 Table Module::tabulate(const std::vector<std::vector<double>>&) const {
   throw Error("this module does not tabulate");
@@ -44,8 +18,26 @@ Cooling::~Cooling() = default;
 Integrator::~Integrator() = default;
 Driver::~Driver() = default;
 Diagnostics::~Diagnostics() = default;
+Heating::~Heating() = default;
 
-ParticleBuilder::ParticleBuilder(Particles& p) : p_(&p) {}
+void Hydro::run_stage(Stage st, State& s) {
+  if (st == Stage::Density) density(s);
+  else if (st == Stage::Forces) forces(s);
+}
+void Eos::run_stage(Stage st, State& s) {
+  if (st == Stage::Eos) update(s);
+}
+void Gravity::run_stage(Stage st, State& s) {
+  if (st == Stage::Gravity) accelerations(s);
+}
+void Heating::run_stage(Stage st, State& s) {
+  if (st == Stage::Sources) heat(s);
+}
+void Diagnostics::run_stage(Stage st, State& s) {
+  if (st == Stage::Analyse) analyse(s, s.output_dir());
+}
+
+ParticleBuilder::ParticleBuilder(Particles& p) : p_(&p), next_id_(p.next_id()) {}
 
 void ParticleBuilder::reserve(std::size_t n) {
   for (auto* v : {&p_->x, &p_->y, &p_->z, &p_->vx, &p_->vy, &p_->vz, &p_->m, &p_->T, &p_->u}) v->reserve(n);
@@ -55,7 +47,7 @@ void ParticleBuilder::reserve(std::size_t n) {
 std::size_t ParticleBuilder::add(const Vec3& pos, const Vec3& vel, double mass, double T_kelvin, double u) {
   const std::size_t i = p_->size();
   p_->resize(i + 1);
-  p_->id[i] = static_cast<std::int64_t>(i);
+  p_->id[i] = next_id_++;
   p_->x[i] = pos.x();
   p_->y[i] = pos.y();
   p_->z[i] = pos.z();
@@ -65,6 +57,25 @@ std::size_t ParticleBuilder::add(const Vec3& pos, const Vec3& vel, double mass, 
   p_->m[i] = mass;
   p_->T[i] = T_kelvin;
   p_->u[i] = u;
+  return i;
+}
+
+std::size_t ParticleBuilder::add_particle(ParticleType type, const Vec3& pos, const Vec3& vel, double mass,
+                                          double h) {
+  if (type == ParticleType::Gas)
+    throw Error("ParticleBuilder::add_particle is for the other types; gas particles are added with add()");
+  ParticleSet& set = p_->of(type);
+  const std::size_t i = set.size();
+  set.resize(i + 1);
+  set.id[i] = next_id_++;
+  set.x[i] = pos.x();
+  set.y[i] = pos.y();
+  set.z[i] = pos.z();
+  set.vx[i] = vel.x();
+  set.vy[i] = vel.y();
+  set.vz[i] = vel.z();
+  set.m[i] = mass;
+  set.h[i] = h;
   return i;
 }
 

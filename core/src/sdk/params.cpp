@@ -1,5 +1,6 @@
 #include "cloudfall/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -106,6 +107,102 @@ ParamBuilder ParamSpec::add(ParamDef def) {
   return ParamBuilder(*this, params_.size() - 1);
 }
 
+std::string ParamRule::describe() const {
+  auto list = [&] {
+    std::string l;
+    for (std::size_t k = 0; k < keys.size(); ++k) l += (k == 0 ? "" : k + 1 == keys.size() ? " or " : ", ") + keys[k];
+    return l;
+  };
+  switch (kind) {
+    case Kind::Exclusive: return "give at most one of " + list();
+    case Kind::OnlyWith:
+      return keys[0] + " only with " + keys[1] + (value.empty() ? std::string(" given") : ": " + value);
+    case Kind::Ordered: return keys[0] + " < " + keys[1];
+  }
+  return "?";
+}
+
+static void require_declared(const ParamSpec& spec, const std::string& key, const char* rule) {
+  if (!spec.find(key))
+    throw Error("parameter spec '" + spec.name + "': rule " + rule + " names '" + key +
+                "', which is not declared (declare the parameters before their rules)");
+}
+
+ParamSpec& ParamSpec::exclusive(std::vector<std::string> keys) {
+  if (keys.size() < 2) throw Error("parameter spec '" + name + "': exclusive() needs two keys or more");
+  for (const auto& k : keys) require_declared(*this, k, "exclusive");
+  rules_.push_back({ParamRule::Kind::Exclusive, std::move(keys), ""});
+  return *this;
+}
+
+ParamSpec& ParamSpec::only_with(const std::string& key, const std::string& other, const std::string& value) {
+  require_declared(*this, key, "only_with");
+  require_declared(*this, other, "only_with");
+  const ParamDef* d = find(other);
+  if (!value.empty() && !d->choices.empty() && std::find(d->choices.begin(), d->choices.end(), value) == d->choices.end())
+    throw Error("parameter spec '" + name + "': only_with(" + key + ", " + other + ", " + value + "): '" + value +
+                "' is not one of " + other + "'s choices");
+  rules_.push_back({ParamRule::Kind::OnlyWith, {key, other}, value});
+  return *this;
+}
+
+ParamSpec& ParamSpec::ordered(const std::string& lower, const std::string& upper) {
+  require_declared(*this, lower, "ordered");
+  require_declared(*this, upper, "ordered");
+  for (const auto& k : {lower, upper}) {
+    ParamType t = find(k)->type;
+    if (t != ParamType::Real && t != ParamType::Integer)
+      throw Error("parameter spec '" + name + "': ordered() compares numbers; '" + k + "' is a " + to_string(t));
+  }
+  rules_.push_back({ParamRule::Kind::Ordered, {lower, upper}, ""});
+  return *this;
+}
+
+std::vector<std::pair<std::string, std::string>> ParamSpec::broken_rules(const Params& out) const {
+  std::vector<std::pair<std::string, std::string>> broken;
+  for (const ParamRule& rule : rules_) {
+    switch (rule.kind) {
+      case ParamRule::Kind::Exclusive: {
+        std::vector<std::string> given;
+        for (const auto& k : rule.keys)
+          if (out.given(k)) given.push_back(k);
+        if (given.size() > 1)
+          broken.emplace_back(given[1], "give either " + given[0] + " or " + given[1] + ", not both (" +
+                                            rule.describe() + ")");
+        break;
+      }
+      case ParamRule::Kind::OnlyWith: {
+        const std::string& key = rule.keys[0];
+        const std::string& other = rule.keys[1];
+        if (!out.given(key)) break;
+        bool ok = out.has(other);
+        if (ok && !rule.value.empty()) ok = format_value(out.value(other)) == rule.value;
+        if (!ok)
+          broken.emplace_back(key, "only applies with " + other + (rule.value.empty() ? " given" : ": " + rule.value) +
+                                       (out.has(other) ? " (" + other + " is " + format_value(out.value(other)) + ")"
+                                                       : std::string()));
+        break;
+      }
+      case ParamRule::Kind::Ordered: {
+        const std::string& lo = rule.keys[0];
+        const std::string& hi = rule.keys[1];
+        if (!out.has(lo) || !out.has(hi)) break;
+        auto num = [&](const std::string& k) {
+          const ParamValue& v = out.value(k);
+          if (auto d = std::get_if<double>(&v)) return *d;
+          if (auto i = std::get_if<long long>(&v)) return static_cast<double>(*i);
+          return std::nan("");
+        };
+        if (!(num(lo) < num(hi)))
+          broken.emplace_back(out.given(hi) ? hi : lo, lo + " = " + format_value(out.value(lo)) +
+                                                           " must be below " + hi + " = " + format_value(out.value(hi)));
+        break;
+      }
+    }
+  }
+  return broken;
+}
+
 const ParamDef* ParamSpec::find(const std::string& key) const {
   for (const auto& p : params_)
     if (p.name == key) return &p;
@@ -135,12 +232,42 @@ void Params::set(const std::string& key, ParamValue value, SourceLocation loc, b
   entries_[key] = Entry{std::move(value), std::move(loc), given};
 }
 
+void Params::bind(const ParamSpec& spec) { spec_ = std::make_shared<const ParamSpec>(spec); }
+
 const ParamValue& Params::value(const std::string& key) const {
   auto it = entries_.find(key);
-  if (it == entries_.end())
-    throw ConfigError((section_.empty() ? "" : section_ + ".") + key +
-                      ": has no value (it is optional without a default: check has() first)");
-  return it->second.value;
+  if (it != entries_.end()) return it->second.value;
+  const std::string where = (section_.empty() ? "" : section_ + ".") + key;
+  if (spec_ && !spec_->find(key)) {
+    std::string declared;
+    for (const auto& d : spec_->params()) declared += (declared.empty() ? "" : ", ") + d.name;
+    throw Error("plugin '" + spec_->name + "' reads parameter '" + key + "' (" + where +
+                "), which its describe() does not declare (declared: " + declared + "): a bug in the plugin");
+  }
+  throw ConfigError(where + ": has no value (it is optional without a default: the plugin must check has() first)");
+}
+
+long long Params::enum_value(const std::string& key) const {
+  const ParamValue& v = value(key);
+  const ParamDef* d = spec_ ? spec_->find(key) : nullptr;
+  const std::string* word = std::get_if<std::string>(&v);
+  if (!d || d->choice_values.empty() || !word)
+    throw Error("plugin '" + (spec_ ? spec_->name : section_) + "' reads parameter " + section_ + "." + key +
+                " as an enum, but it is not declared with ParamSpec::choice(): a bug in the plugin");
+  for (std::size_t k = 0; k < d->choices.size(); ++k)
+    if (d->choices[k] == *word) return d->choice_values[k];
+  throw Error(section_ + "." + key + ": '" + *word + "' is not one of its choices (" + d->allowed() + ")");
+}
+
+void Params::wrong_type(const std::string& key, ParamType asked) const {
+  const ParamDef* d = spec_ ? spec_->find(key) : nullptr;
+  static const ParamType kStored[] = {ParamType::Bool,    ParamType::Integer,  ParamType::Real,
+                                      ParamType::String,  ParamType::Vector3,  ParamType::RealList,
+                                      ParamType::StringList};
+  const ParamType stored = kStored[value(key).index()];
+  throw Error("plugin '" + (spec_ ? spec_->name : section_) + "' reads parameter " + section_ + "." + key + " as " +
+              std::string(to_string(asked)) + ", but it is declared " + to_string(d ? d->type : stored) +
+              ": a bug in the plugin (get<T> must match the type given in describe())");
 }
 
 std::vector<std::string> Params::keys() const {

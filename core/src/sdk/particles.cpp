@@ -6,43 +6,114 @@
 
 namespace cloudfall {
 
-Particles::Particles() = default;
-Particles::~Particles() = default;
+const char* particle_type_name(ParticleType t) {
+  switch (t) {
+    case ParticleType::Gas: return "gas";
+    case ParticleType::DarkMatter: return "dark_matter";
+    case ParticleType::DarkMatterBackground: return "dark_matter_background";
+    case ParticleType::Sink: return "sinks";
+    case ParticleType::Star: return "stars";
+    case ParticleType::BlackHole: return "black_holes";
+  }
+  return "?";
+}
 
-void Particles::resize(std::size_t n) {
+ParticleSet::ParticleSet(ParticleType type) : type_(type) {}
+ParticleSet::~ParticleSet() = default;
+
+void ParticleSet::resize(std::size_t n) {
   id.resize(n);
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &m, &h, &rho, &u, &dudt, &P, &cs, &T, &phi})
-    v->resize(n, 0.0);
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &m, &h, &phi}) v->resize(n, 0.0);
   for (std::size_t k = 0; k < extra_info_.size(); ++k)
     extra_data_[k].resize(n * static_cast<std::size_t>(extra_info_[k].components), 0.0);
 }
 
-void Particles::declare(const FieldInfo& info) {
+FieldHandle ParticleSet::declare(const FieldInfo& info) {
   if (info.components != 1 && info.components != 3)
     throw Error("particle field '" + info.name + "': components must be 1 or 3");
-  for (const auto& f : extra_info_) {
-    if (f.name == info.name) {
-      if (f.components != info.components)
+  if (info.name.empty()) throw Error("a particle field needs a name");
+  for (std::size_t k = 0; k < extra_info_.size(); ++k) {
+    if (extra_info_[k].name == info.name) {
+      if (extra_info_[k].components != info.components)
         throw Error("particle field '" + info.name + "' declared twice with different shapes");
-      return;  // the same field declared by two modules: shared
+      return FieldHandle{static_cast<int>(k), type_};  // the same field declared by two modules: shared
     }
   }
   extra_info_.push_back(info);
   extra_data_.emplace_back(size() * static_cast<std::size_t>(info.components), 0.0);
+  return FieldHandle{static_cast<int>(extra_info_.size() - 1), type_};
 }
 
-bool Particles::has_field(const std::string& name) const {
-  return std::any_of(extra_info_.begin(), extra_info_.end(), [&](const FieldInfo& f) { return f.name == name; });
+double* ParticleSet::data(FieldHandle f) {
+  if (f.index < 0 || static_cast<std::size_t>(f.index) >= extra_data_.size() || f.type != type_)
+    throw Error(std::string("particle field handle not declared for ") + particle_type_name(type_) +
+                " (declare the field in declare_fields and keep the handle it returns)");
+  return extra_data_[static_cast<std::size_t>(f.index)].data();
 }
 
-double* Particles::field(const std::string& name) {
+const double* ParticleSet::data(FieldHandle f) const { return const_cast<ParticleSet*>(this)->data(f); }
+
+FieldHandle ParticleSet::find_field(const std::string& name) const {
   for (std::size_t k = 0; k < extra_info_.size(); ++k)
-    if (extra_info_[k].name == name) return extra_data_[k].data();
-  throw Error("no particle field named '" + name + "' was declared");
+    if (extra_info_[k].name == name) return FieldHandle{static_cast<int>(k), type_};
+  return FieldHandle{};
 }
 
-const double* Particles::field(const std::string& name) const {
-  return const_cast<Particles*>(this)->field(name);
+bool ParticleSet::has_field(const std::string& name) const { return find_field(name).valid(); }
+
+double* ParticleSet::field(const std::string& name) {
+  FieldHandle f = find_field(name);
+  if (!f.valid())
+    throw Error("no " + std::string(particle_type_name(type_)) + " particle field named '" + name + "' was declared");
+  return data(f);
+}
+
+const double* ParticleSet::field(const std::string& name) const { return const_cast<ParticleSet*>(this)->field(name); }
+
+Particles::Particles() : ParticleSet(ParticleType::Gas) {
+  for (ParticleType t : all_particle_types) others_[static_cast<std::size_t>(t)] = ParticleSet(t);
+}
+Particles::~Particles() = default;
+
+void Particles::resize(std::size_t n) {
+  ParticleSet::resize(n);
+  for (auto* v : {&rho, &u, &dudt, &P, &cs, &T}) v->resize(n, 0.0);
+}
+
+ParticleSet& Particles::of(ParticleType t) {
+  if (t == ParticleType::Gas) return *this;
+  const auto k = static_cast<std::size_t>(t);
+  if (k >= others_.size()) throw Error("no particle type " + std::to_string(k));
+  return others_[k];
+}
+
+const ParticleSet& Particles::of(ParticleType t) const { return const_cast<Particles*>(this)->of(t); }
+
+std::vector<ParticleSet*> Particles::massive_sets() {
+  std::vector<ParticleSet*> v;
+  for (ParticleType t : all_particle_types)
+    if (!of(t).empty()) v.push_back(&of(t));
+  return v;
+}
+
+std::vector<const ParticleSet*> Particles::massive_sets() const {
+  std::vector<const ParticleSet*> v;
+  for (ParticleType t : all_particle_types)
+    if (!of(t).empty()) v.push_back(&of(t));
+  return v;
+}
+
+std::size_t Particles::total_size() const {
+  std::size_t n = 0;
+  for (ParticleType t : all_particle_types) n += of(t).size();
+  return n;
+}
+
+std::int64_t Particles::next_id() const {
+  std::int64_t next = 0;
+  for (ParticleType t : all_particle_types)
+    for (std::int64_t i : of(t).id) next = std::max(next, i + 1);
+  return next;
 }
 
 }  // namespace cloudfall

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     p.u[i] = std::numeric_limits<double>::quiet_NaN();  // initialise() sets u(T) where u is NaN
   }
   eos.initialise(s);  // u from T
-  s.u_start = p.u;
+  const std::vector<double> u_start = p.u;
   const std::vector<double> T_start = p.T;
 
   std::printf("Thermal physics of the ML91 standard cloud (rho = 8.077e-23 g/cm^3, 70 K +- 1%%, Q = 0), N = %zu, "
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t i = 0; i < nn; ++i)
         T_out[static_cast<std::size_t>(i)] =
-            table.T_of_u(s.u_start[static_cast<std::size_t>(i)] * e_unit, p.rho[static_cast<std::size_t>(i)] * rho_unit);
+            table.T_of_u(u_start[static_cast<std::size_t>(i)] * e_unit, p.rho[static_cast<std::size_t>(i)] * rho_unit);
     });
     std::printf("| EOS inversion T(u, rho) alone, no guess | - | %.1f | %.1f | - | - | - |\n", t2.wall_ns, t2.cpu_ns);
   }
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
                               cooling::ImplicitEnergyOptions{}, 0.75, 0.25, 0.0, units, sub);
     cool.setup(s);
     for (double dt : {0.1, 0.01}) {
-      const Timing t = time_it(reps, n, [&] { cool.energy_update(s, dt); });
+      const Timing t = time_it(reps, n, [&] { cool.energy_update(s, u_start.data(), dt); });
       std::printf("| %s | %.2f tau | %.1f | %.1f | %.2f | %.2f | %.2f |\n", v.name, dt, t.wall_ns, t.cpu_ns,
                   s.metric(plugins::H2CoCooling::metric_substeps_mean),
                   s.metric(plugins::H2CoCooling::metric_solves_mean),

@@ -138,14 +138,14 @@ H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
 
 void H2CoCooling::setup(State& s) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
-  s.declare_metric(metric_evals_mean, "mean evaluations of f per implicit (eq.-5.1-form) solve in the last step");
-  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
-  s.declare_metric(metric_substeps_mean, "mean sub-steps per particle in the last step (1: no sub-cycling)");
-  s.declare_metric(metric_substeps_max, "largest number of sub-steps of one particle in the last step");
-  s.declare_metric(metric_solves_mean, "mean implicit solves per particle in the last step (tr_bdf2: 2 per sub-step)");
-  s.declare_metric(metric_fallbacks, "tr_bdf2 sub-steps redone as backward Euler (monotonicity guard) in the last step");
-  s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
-  s.declare_metric(metric_unconverged,
+  metric_evals_mean_handle_ = s.declare_metric(metric_evals_mean, "mean evaluations of f per implicit (eq.-5.1-form) solve in the last step");
+  metric_evals_max_handle_ = s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
+  metric_substeps_mean_handle_ = s.declare_metric(metric_substeps_mean, "mean sub-steps per particle in the last step (1: no sub-cycling)");
+  metric_substeps_max_handle_ = s.declare_metric(metric_substeps_max, "largest number of sub-steps of one particle in the last step");
+  metric_solves_mean_handle_ = s.declare_metric(metric_solves_mean, "mean implicit solves per particle in the last step (tr_bdf2: 2 per sub-step)");
+  metric_fallbacks_handle_ = s.declare_metric(metric_fallbacks, "tr_bdf2 sub-steps redone as backward Euler (monotonicity guard) in the last step");
+  metric_t_cool_min_handle_ = s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
+  metric_unconverged_handle_ = s.declare_metric(metric_unconverged,
                    "particle updates so far with a sub-step solve that ended on the floor, ceiling or iteration cap");
 }
 
@@ -153,7 +153,7 @@ double H2CoCooling::dissociation_from_mu(double mu) const {
   return std::clamp((2.0 / mu - 0.5 * Y_) / X_ - 1.0, 0.0, 1.0);
 }
 
-void H2CoCooling::energy_update(State& s, double dt) {
+void H2CoCooling::energy_update(State& s, const double* u_start, double dt) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
   const Eos& eos = *s.eos;
   Particles& p = s.particles;
@@ -176,8 +176,8 @@ void H2CoCooling::energy_update(State& s, double dt) {
     step.n = step.rho * nH_per_rho;
     step.dt = dt_s;
     // T0 from u at the start of the step (p.T may already hold the midpoint temperature)
-    step.T0 = eos.T_of_u(s.u_start[i], rho_code);
-    step.u_start = s.u_start[i] * e_unit;  // erg/g
+    step.T0 = eos.T_of_u(u_start[i], rho_code);
+    step.u_start = u_start[i] * e_unit;  // erg/g
     step.heating = dt * p.dudt[i] * e_unit;  // dt Q_half, erg/g (held constant over sub-steps)
     auto u_of_T = [&](double T) { return eos.u_of_T(T, rho_code) * e_unit; };
     auto net_cooling = [&](double n_tot, double T) {
@@ -202,14 +202,14 @@ void H2CoCooling::energy_update(State& s, double dt) {
   updates_ += n;
   evaluations_ += evaluations;
   unconverged_ += unconverged;
-  s.set_metric(metric_evals_mean, solves > 0 ? static_cast<double>(evaluations) / static_cast<double>(solves) : 0.0);
-  s.set_metric(metric_solves_mean, n > 0 ? static_cast<double>(solves) / static_cast<double>(n) : 0.0);
-  s.set_metric(metric_fallbacks, static_cast<double>(fallbacks));
-  s.set_metric(metric_evals_max, evaluations_max);
-  s.set_metric(metric_substeps_mean, n > 0 ? static_cast<double>(substeps) / static_cast<double>(n) : 0.0);
-  s.set_metric(metric_substeps_max, substeps_max);
-  s.set_metric(metric_t_cool_min, t_cool_min);
-  s.set_metric(metric_unconverged, static_cast<double>(unconverged_));
+  s.set_metric(metric_evals_mean_handle_, solves > 0 ? static_cast<double>(evaluations) / static_cast<double>(solves) : 0.0);
+  s.set_metric(metric_solves_mean_handle_, n > 0 ? static_cast<double>(solves) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_fallbacks_handle_, static_cast<double>(fallbacks));
+  s.set_metric(metric_evals_max_handle_, evaluations_max);
+  s.set_metric(metric_substeps_mean_handle_, n > 0 ? static_cast<double>(substeps) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_substeps_max_handle_, substeps_max);
+  s.set_metric(metric_t_cool_min_handle_, t_cool_min);
+  s.set_metric(metric_unconverged_handle_, static_cast<double>(unconverged_));
 }
 
 double H2CoCooling::minimum_cooling_time(const State& s) const {

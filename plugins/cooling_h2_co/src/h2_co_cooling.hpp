@@ -21,7 +21,7 @@ class H2CoCooling final : public Cooling {
 
   void setup(State& s) override;
   // TR-BDF2 (or eq.-5.1) sub-steps per particle (sub-cycled when dt > substep_cooling_times t_cool), OpenMP
-  void energy_update(State& s, double dt) override;
+  void energy_update(State& s, const double* u_start, double dt) override;
   double dt_limit(const State& s) const override;
   // rho u / |Lambda - Gamma| at (T, rho, u) [code units], y from the run's EOS (Cooling role)
   double cooling_time(const State& s, double T, double rho, double u) const override;
@@ -54,6 +54,9 @@ class H2CoCooling final : public Cooling {
   double dt_cooling_factor_;
   UnitSystem units_;
   long long updates_ = 0, solves_ = 0, evaluations_ = 0, unconverged_ = 0;
+  MetricHandle metric_evals_mean_handle_, metric_evals_max_handle_, metric_substeps_mean_handle_,
+      metric_substeps_max_handle_, metric_solves_mean_handle_, metric_fallbacks_handle_, metric_t_cool_min_handle_,
+      metric_unconverged_handle_;
 };
 
 }  // namespace cloudfall::plugins

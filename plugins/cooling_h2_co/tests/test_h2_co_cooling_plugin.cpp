@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "h2_co_cooling.hpp"
 #include "molecular_eos.hpp"
@@ -38,10 +39,11 @@ struct Cloud {
       p.dudt[i] = 0.0;
     }
     eos.initialise(s);
-    s.u_start = p.u;
+    u_start = p.u;
   }
   plugins::MolecularEos eos;
   State s;
+  std::vector<double> u_start;  // u at the start of the step (the integrator's array)
 };
 
 }  // namespace
@@ -71,7 +73,7 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
   Cloud c(1000, 70.0);
   cooling.setup(c.s);
   const double dt = 1e5 * constants::year / c.s.units.time_s;
-  cooling.energy_update(c.s, dt);
+  cooling.energy_update(c.s, c.u_start.data(), dt);
   const Particles& p = c.s.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
     REQUIRE(p.T[i] == Approx(62.80).margin(0.005));  // molecular.md sec. 5
@@ -87,9 +89,9 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
   // the radiated energy per unit mass (what the core books into e_rad) is dt Lambda(T1)/rho to
   // the eq. 5.2 residual (|f| < 1e-3 u)
   const double e = c.s.units.specific_energy_erg_g;
-  const double radiated = (c.s.u_start[0] - p.u[0]) * e;
+  const double radiated = (c.u_start[0] - p.u[0]) * e;
   const double lambda_over_rho = cooling.table().rates(8.077e-23 * 0.75 / constants::m_H, p.T[0], 0.0).total / 8.077e-23;
-  CHECK(radiated == Approx(1e5 * constants::year * lambda_over_rho).margin(1e-3 * c.s.u_start[0] * e));
+  CHECK(radiated == Approx(1e5 * constants::year * lambda_over_rho).margin(1e-3 * c.u_start[0] * e));
   // t_cool after the step at 62.8 K, in code time, from the metric
   const double t_cool_min = c.s.metric(plugins::H2CoCooling::metric_t_cool_min) * c.s.units.time_s;
   CHECK(t_cool_min == Approx(8.077e-23 * p.u[0] * e / (lambda_over_rho * 8.077e-23)).epsilon(1e-10));
@@ -103,7 +105,7 @@ TEST_CASE("h2_co: the start temperature comes from u_start, not from the midpoin
   Cloud c(8, 70.0);
   cooling.setup(c.s);
   for (auto& T : c.s.particles.T) T = 300.0;  // as if eos.update had run on a predicted u
-  cooling.energy_update(c.s, 1e5 * constants::year / c.s.units.time_s);
+  cooling.energy_update(c.s, c.u_start.data(), 1e5 * constants::year / c.s.units.time_s);
   CHECK(c.s.particles.T[3] == Approx(62.807).margin(0.005));  // exact root of eq. 5.1
 }
 
@@ -115,7 +117,7 @@ TEST_CASE("h2_co: the default (TR-BDF2 sub-steps) follows du/dt = -Lambda/rho", 
   Cloud c(64, 70.0);
   cooling.setup(c.s);
   const double dt = 1e5 * constants::year / c.s.units.time_s;
-  cooling.energy_update(c.s, dt);
+  cooling.energy_update(c.s, c.u_start.data(), dt);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_mean) == 2.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_substeps_max) == 2.0);
   CHECK(c.s.metric(plugins::H2CoCooling::metric_solves_mean) == 4.0);
@@ -145,7 +147,7 @@ TEST_CASE("h2_co: the default (TR-BDF2 sub-steps) follows du/dt = -Lambda/rho", 
   CHECK(c.s.particles.T[0] < 62.80);
   // energy bookkeeping: u1 = u(T1) exactly, below u_start (pure cooling)
   CHECK(c.s.particles.u[0] == Approx(c.eos.u_of_T(c.s.particles.T[0], rho_code)).epsilon(1e-13));
-  CHECK(c.s.particles.u[0] < c.s.u_start[0]);
+  CHECK(c.s.particles.u[0] < c.u_start[0]);
 }
 
 TEST_CASE("h2_co: heating by Q and no cooling below 5 K", "[cooling][plugin]") {
@@ -153,14 +155,14 @@ TEST_CASE("h2_co: heating by Q and no cooling below 5 K", "[cooling][plugin]") {
   Cloud c(4, 4.0);
   cooling.setup(c.s);
   // at 4 K Lambda = 0: with Q = 0 the solve returns T0 (f(T0) = 0 exactly)
-  cooling.energy_update(c.s, 1e6 * constants::year / c.s.units.time_s);
+  cooling.energy_update(c.s, c.u_start.data(), 1e6 * constants::year / c.s.units.time_s);
   CHECK(c.s.particles.T[0] == Approx(4.0).epsilon(1e-9));  // u is linear in T here: the secant is exact
   CHECK(std::isinf(c.s.metric(plugins::H2CoCooling::metric_t_cool_min)));
   // Q doubling u over the step from 4 K: pure heating, Lambda = 0 until 5 K, then tiny
   Particles& p = c.s.particles;
   const double dt = 1e3 * constants::year / c.s.units.time_s;
-  for (std::size_t i = 0; i < p.size(); ++i) p.dudt[i] = c.s.u_start[i] / dt;
-  cooling.energy_update(c.s, dt);
+  for (std::size_t i = 0; i < p.size(); ++i) p.dudt[i] = c.u_start[i] / dt;
+  cooling.energy_update(c.s, c.u_start.data(), dt);
   CHECK(p.T[0] > 7.0);
   CHECK(p.T[0] < 8.0 + 1e-9);
 }

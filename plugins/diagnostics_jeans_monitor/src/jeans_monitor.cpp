@@ -27,8 +27,9 @@ class JeansMonitor final : public Diagnostics {
         interval_(p.get<long long>("interval_steps")) {}
 
   void setup(State& s) override {
-    s.declare_metric("jeans.min_ratio", "min over particles of M_J / (factor * neighbours * m); < 1: unresolved");
-    s.declare_metric("jeans.unresolved_mass_fraction", "mass fraction of particles with ratio < 1");
+    min_ratio_metric_ =
+        s.declare_metric("jeans.min_ratio", "min over particles of M_J / (factor * neighbours * m); < 1: unresolved");
+    mass_fraction_metric_ = s.declare_metric("jeans.unresolved_mass_fraction", "mass fraction of particles with ratio < 1");
   }
 
   void initial_report(const State& s, Log& log) const override {
@@ -41,21 +42,21 @@ class JeansMonitor final : public Diagnostics {
   }
 
   void analyse(State& s, const std::string&) override {
-    if (s.step % interval_ != 0) return;
+    if (s.step() % interval_ != 0) return;
     double mf = 0;
     const double r = evaluate(s, &mf);
-    s.set_metric("jeans.min_ratio", r);
-    s.set_metric("jeans.unresolved_mass_fraction", mf);
+    s.set_metric(min_ratio_metric_, r);
+    s.set_metric(mass_fraction_metric_, mf);
     min_ratio_ = std::min(min_ratio_, r);
     if (r < 1 && !warned_) {
       warned_ = true;
-      first_time_ = s.time;
+      first_time_ = s.time();
       if (s.log) {
         char b[240];
         std::snprintf(b, sizeof b,
                       "jeans_monitor: at t = %.5g the Jeans mass is no longer resolved (min ratio %.3g, %.3g of the "
                       "mass); structure below the Jeans scale from here on is numerical (Bate & Burkert 1997)",
-                      s.time, r, mf);
+                      s.time(), r, mf);
         s.log->warn(b);
       }
     }
@@ -93,6 +94,7 @@ class JeansMonitor final : public Diagnostics {
   double min_ratio_ = std::numeric_limits<double>::infinity();
   double first_time_ = 0;
   bool warned_ = false;
+  MetricHandle min_ratio_metric_, mass_fraction_metric_;
 };
 
 }  // namespace cloudfall::plugins

@@ -66,12 +66,12 @@ MolecularEos::MolecularEos(const molecular::MolecularGasParams& gas,
 }
 
 void MolecularEos::declare_fields(Particles& p) {
-  p.declare({dissociation_field, 1, "1", "fraction y of the hydrogen mass in atoms (ML91 eq. 3.2, 3.4)", true});
-  p.declare({mu_field, 1, "1", "mean molecular weight mu in units of m_H (ML91 eq. 3.12)", true});
+  y_field_ = p.declare({dissociation_field, 1, "1", "fraction y of the hydrogen mass in atoms (ML91 eq. 3.2, 3.4)", true});
+  mu_field_ = p.declare({mu_field, 1, "1", "mean molecular weight mu in units of m_H (ML91 eq. 3.12)", true});
 }
 
 void MolecularEos::setup(State& s) {
-  s.declare_metric(out_of_range_metric, "EOS states clamped to the table's temperature range so far");
+  out_of_range_handle_ = s.declare_metric(out_of_range_metric, "EOS states clamped to the table's temperature range so far");
 }
 
 double MolecularEos::u_of_T(double T, double rho) const {
@@ -104,8 +104,8 @@ void MolecularEos::initialise(State& s) {
 
 void MolecularEos::update(State& s) {
   Particles& p = s.particles;
-  double* y = p.field(dissociation_field);
-  double* mu = p.field(mu_field);
+  double* y = p.data(y_field_);
+  double* mu = p.data(mu_field_);
   const molecular::MolecularTable& table = *table_;
   const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
   const double P_unit = units_.pressure_dyn_cm2, v_unit = units_.velocity_cm_s;
@@ -123,7 +123,7 @@ void MolecularEos::update(State& s) {
     y[i] = st.y;
     mu[i] = st.mu;
   }
-  s.set_metric(out_of_range_metric, static_cast<double>(table.out_of_range_count()));
+  s.set_metric(out_of_range_handle_, static_cast<double>(table.out_of_range_count()));
 }
 
 void MolecularEos::finish(State& s) {

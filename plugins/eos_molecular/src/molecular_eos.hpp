@@ -38,6 +38,8 @@ class MolecularEos final : public Eos {
  private:
   std::unique_ptr<molecular::MolecularTable> table_;  // owns the atomic out-of-range counter
   UnitSystem units_;
+  FieldHandle y_field_, mu_field_;
+  MetricHandle out_of_range_handle_;
 };
 
 }  // namespace cloudfall::plugins

@@ -12,10 +12,10 @@ using direct_gravity::SofteningMode;
 
 ParamSpec DirectGravity::describe() {
   ParamSpec s("direct", "direct-summation self-gravity, cubic-spline softened (Price & Monaghan 2007), O(N^2)");
-  s.optional<std::string>("softening_mode", "fixed",
-                          "fixed: one softening length; smoothing_length: eps_ij = (eps_i + eps_j)/2, eps_i = "
-                          "softening_factor * h_i")
-      .choices({"fixed", "smoothing_length"});
+  s.choice("softening_mode", SofteningMode::Fixed,
+           {{"fixed", SofteningMode::Fixed}, {"smoothing_length", SofteningMode::SmoothingLength}},
+           "fixed: one softening length; smoothing_length: eps_ij = (eps_i + eps_j)/2, eps_i = softening_factor * h_i "
+           "(other particle types: their own softening length)");
   s.optional<double>("softening", 0.01, "softening length eps (kernel support 2 eps; Newtonian beyond) in fixed mode")
       .unit("code")
       .min_exclusive(0.0);
@@ -24,29 +24,25 @@ ParamSpec DirectGravity::describe() {
   s.optional_unset<double>("dt_factor",
                            "if given, limit the step to dt_factor * min_i (eps_i / |g_i|)^(1/2); else no limit")
       .min_exclusive(0.0);
+  s.only_with("softening", "softening_mode", "fixed");
+  s.only_with("softening_factor", "softening_mode", "smoothing_length");
   return s;
 }
 
 DirectGravity::DirectGravity(const Params& p, const RunContext&)
-    : mode_(p.get<std::string>("softening_mode") == "fixed" ? SofteningMode::Fixed
-                                                             : SofteningMode::SmoothingLength),
+    : mode_(p.get<SofteningMode>("softening_mode")),
       softening_(p.get<double>("softening")),
       softening_factor_(p.get<double>("softening_factor")),
-      dt_factor_(p.has("dt_factor") ? p.get<double>("dt_factor") : 0.0) {
-  if (mode_ == SofteningMode::SmoothingLength && p.given("softening"))
-    p.error("softening", "is the fixed softening length; with softening_mode: smoothing_length set "
-                         "softening_factor instead");
-  if (mode_ == SofteningMode::Fixed && p.given("softening_factor"))
-    p.error("softening_factor", "only applies with softening_mode: smoothing_length");
-}
+      dt_factor_(p.has("dt_factor") ? p.get<double>("dt_factor") : 0.0) {}
 
 void DirectGravity::setup(State& state) {
-  state.declare_metric("gravity.direct_seconds", "wall time of the last direct-sum gravity evaluation [s]");
+  seconds_metric_ = state.declare_metric("gravity.direct_seconds", "wall time of the last direct-sum gravity evaluation [s]");
 }
 
 void DirectGravity::accelerations(State& s) {
   Particles& p = s.particles;
-  const std::size_t n = p.size();
+  massive_.gather(p);  // every massive particle of every type (gas only: the gas arrays themselves)
+  const std::size_t n = massive_.n;
   eps_.resize(n);
   gx_.resize(n);
   gy_.resize(n);
@@ -54,20 +50,21 @@ void DirectGravity::accelerations(State& s) {
   phi_.resize(n);
   if (mode_ == SofteningMode::SmoothingLength) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (!(p.h[i] > 0))
-        throw Error("gravity direct: softening_mode smoothing_length needs h > 0, particle " +
-                    std::to_string(p.id[i]) + " has h = " + std::to_string(p.h[i]) +
+      if (!(massive_.h[i] > 0))
+        throw Error("gravity direct: softening_mode smoothing_length needs h > 0, a " +
+                    std::string(particle_type_name(massive_.type_of(i))) + " particle has h = " +
+                    std::to_string(massive_.h[i]) +
                     " (is a hydro module setting h? Without one use softening_mode: fixed)");
-      eps_[i] = softening_factor_ * p.h[i];
+      eps_[i] = i < massive_.n_gas ? softening_factor_ * massive_.h[i] : massive_.h[i];
     }
   } else {
     std::fill(eps_.begin(), eps_.end(), softening_);
   }
   direct_gravity::DirectSumInput in;
-  in.x = p.x.data();
-  in.y = p.y.data();
-  in.z = p.z.data();
-  in.m = p.m.data();
+  in.x = massive_.x;
+  in.y = massive_.y;
+  in.z = massive_.z;
+  in.m = massive_.m;
   in.eps = eps_.data();
   in.n = n;
   in.mode = mode_;
@@ -77,17 +74,18 @@ void DirectGravity::accelerations(State& s) {
   direct_gravity::direct_sum(in, gx_.data(), gy_.data(), gz_.data(), phi_.data());
   const auto t1 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < n; ++i) {
-    p.ax[i] += gx_[i];
-    p.ay[i] += gy_[i];
-    p.az[i] += gz_[i];
-    p.phi[i] = phi_[i];
+    massive_.ax[i] += gx_[i];
+    massive_.ay[i] += gy_[i];
+    massive_.az[i] += gz_[i];
+    massive_.phi[i] = phi_[i];
   }
-  s.set_metric("gravity.direct_seconds", std::chrono::duration<double>(t1 - t0).count());
+  massive_.scatter(p);
+  s.set_metric(seconds_metric_, std::chrono::duration<double>(t1 - t0).count());
 }
 
 double DirectGravity::dt_limit(const State& s) const {
   double dt = std::numeric_limits<double>::infinity();
-  if (dt_factor_ <= 0 || gx_.size() != s.particles.size()) return dt;
+  if (dt_factor_ <= 0 || gx_.size() != s.particles.total_size()) return dt;
   for (std::size_t i = 0; i < gx_.size(); ++i) {
     const double g = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]);
     if (g > 0) dt = std::min(dt, dt_factor_ * std::sqrt(eps_[i] / g));

@@ -1,6 +1,7 @@
 // `direct`: softened direct-summation self-gravity (physics.md §4), G = 1 in code units.
 #pragma once
 
+#include <cloudfall/massive_particles.hpp>
 #include <cloudfall/params.hpp>
 #include <cloudfall/roles/gravity.hpp>
 
@@ -27,6 +28,8 @@ class DirectGravity final : public Gravity {
   double softening_factor_;  // ε_i = factor × h_i
   double dt_factor_;         // 0: no time-step limit
   std::vector<double> eps_, gx_, gy_, gz_, phi_;  // scratch, kept for dt_limit
+  MassiveParticles massive_;
+  MetricHandle seconds_metric_;
 };
 
 }  // namespace cloudfall::plugins

@@ -141,55 +141,63 @@ mg::Settings MultigridGravityModule::settings_from(const Params& p) {
 MultigridGravityModule::MultigridGravityModule(const Params& p, const RunContext&) : gravity_(settings_from(p)) {}
 
 void MultigridGravityModule::setup(State& s) {
-  s.declare_metric("gravity.cycles_coarse", "multigrid cycles on the coarse cubical box in the last solve");
-  s.declare_metric("gravity.cycles_fine", "multigrid cycles on the snug fine box in the last solve");
-  s.declare_metric("gravity.work_sweeps", "work of the last solve in equivalent fine-grid sweeps (ML91: ~8)");
-  s.declare_metric("gravity.H", "fine cell width H of the last solve (code length)");
-  s.declare_metric("gravity.fine_cells", "fine-grid cells of the last solve");
-  s.declare_metric("gravity.coarse_vertices", "vertices per axis of the coarse cube in the last solve");
-  s.declare_metric("gravity.outliers", "particles coupled by direct summation instead of the grid");
-  s.declare_metric("gravity.converged", "1 if both grids met the stopping rule in the last solve, else 0");
-  s.declare_metric("gravity.seconds", "wall time of the last multigrid gravity evaluation [s]");
+  metrics_.cycles_coarse =
+      s.declare_metric("gravity.cycles_coarse", "multigrid cycles on the coarse cubical box in the last solve");
+  metrics_.cycles_fine = s.declare_metric("gravity.cycles_fine", "multigrid cycles on the snug fine box in the last solve");
+  metrics_.work_sweeps =
+      s.declare_metric("gravity.work_sweeps", "work of the last solve in equivalent fine-grid sweeps (ML91: ~8)");
+  metrics_.H = s.declare_metric("gravity.H", "fine cell width H of the last solve (code length)");
+  metrics_.fine_cells = s.declare_metric("gravity.fine_cells", "fine-grid cells of the last solve");
+  metrics_.coarse_vertices =
+      s.declare_metric("gravity.coarse_vertices", "vertices per axis of the coarse cube in the last solve");
+  metrics_.outliers = s.declare_metric("gravity.outliers", "particles coupled by direct summation instead of the grid");
+  metrics_.converged =
+      s.declare_metric("gravity.converged", "1 if both grids met the stopping rule in the last solve, else 0");
+  metrics_.seconds = s.declare_metric("gravity.seconds", "wall time of the last multigrid gravity evaluation [s]");
   // The geometry of both boxes (share/scripts/cf_multigrid_boxes.py draws them over the particles).
-  for (const char* a : {"x", "y", "z"}) {
-    s.declare_metric(std::string("gravity.fine_") + a + "0", std::string("fine box origin, ") + a + " (code length)");
-    s.declare_metric(std::string("gravity.fine_n") + a, std::string("fine box vertices along ") + a);
-    s.declare_metric(std::string("gravity.coarse_") + a + "0", std::string("coarse cube origin, ") + a + " (code length)");
+  const char* axes[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    const std::string a = axes[k];
+    metrics_.fine_origin[k] = s.declare_metric("gravity.fine_" + a + "0", "fine box origin, " + a + " (code length)");
+    metrics_.fine_n[k] = s.declare_metric("gravity.fine_n" + a, "fine box vertices along " + a);
+    metrics_.coarse_origin[k] =
+        s.declare_metric("gravity.coarse_" + a + "0", "coarse cube origin, " + a + " (code length)");
   }
 }
 
 void MultigridGravityModule::accelerations(State& s) {
   Particles& p = s.particles;
-  const std::size_t n = p.size();
+  massive_.gather(p);  // every massive particle of every type (gas only: the gas arrays themselves)
+  const std::size_t n = massive_.n;
   if (n == 0) return;
-  last_ = gravity_.compute(n, p.x.data(), p.y.data(), p.z.data(), p.m.data(), p.h.data(), 1.0 /* G, code units */,
-                           p.ax.data(), p.ay.data(), p.az.data(), p.phi.data());
+  last_ = gravity_.compute(n, massive_.x, massive_.y, massive_.z, massive_.m, massive_.h, 1.0 /* G, code units */,
+                           massive_.ax, massive_.ay, massive_.az, massive_.phi);
+  massive_.scatter(p);
   ++solves_;
   sum_work_ += last_.work_fine_sweeps;
   sum_time_ += last_.t_total;
   sum_cycles_ += last_.fine_cycles;
-  s.set_metric("gravity.cycles_coarse", last_.coarse_cycles);
-  s.set_metric("gravity.cycles_fine", last_.fine_cycles);
-  s.set_metric("gravity.work_sweeps", last_.work_fine_sweeps);
-  s.set_metric("gravity.H", last_.H);
-  s.set_metric("gravity.fine_cells", static_cast<double>(last_.fine_cells));
-  s.set_metric("gravity.coarse_vertices", last_.coarse_n);
-  s.set_metric("gravity.outliers", static_cast<double>(last_.outliers));
-  s.set_metric("gravity.converged", last_.converged ? 1.0 : 0.0);
-  s.set_metric("gravity.seconds", last_.t_total);
-  s.set_metric("gravity.fine_x0", last_.x0);
-  s.set_metric("gravity.fine_y0", last_.y0);
-  s.set_metric("gravity.fine_z0", last_.z0);
-  s.set_metric("gravity.fine_nx", last_.nx);
-  s.set_metric("gravity.fine_ny", last_.ny);
-  s.set_metric("gravity.fine_nz", last_.nz);
-  s.set_metric("gravity.coarse_x0", last_.cx0);
-  s.set_metric("gravity.coarse_y0", last_.cy0);
-  s.set_metric("gravity.coarse_z0", last_.cz0);
+  s.set_metric(metrics_.cycles_coarse, last_.coarse_cycles);
+  s.set_metric(metrics_.cycles_fine, last_.fine_cycles);
+  s.set_metric(metrics_.work_sweeps, last_.work_fine_sweeps);
+  s.set_metric(metrics_.H, last_.H);
+  s.set_metric(metrics_.fine_cells, static_cast<double>(last_.fine_cells));
+  s.set_metric(metrics_.coarse_vertices, last_.coarse_n);
+  s.set_metric(metrics_.outliers, static_cast<double>(last_.outliers));
+  s.set_metric(metrics_.converged, last_.converged ? 1.0 : 0.0);
+  s.set_metric(metrics_.seconds, last_.t_total);
+  const double fine_origin[3] = {last_.x0, last_.y0, last_.z0};
+  const double fine_n[3] = {static_cast<double>(last_.nx), static_cast<double>(last_.ny), static_cast<double>(last_.nz)};
+  const double coarse_origin[3] = {last_.cx0, last_.cy0, last_.cz0};
+  for (int k = 0; k < 3; ++k) {
+    s.set_metric(metrics_.fine_origin[k], fine_origin[k]);
+    s.set_metric(metrics_.fine_n[k], fine_n[k]);
+    s.set_metric(metrics_.coarse_origin[k], coarse_origin[k]);
+  }
   if (!last_.converged) {
     ++unconverged_;
     if (s.log && unconverged_ <= 10)
-      s.log->warn("gravity multigrid: step " + std::to_string(s.step) + ": no convergence in " +
+      s.log->warn("gravity multigrid: step " + std::to_string(s.step()) + ": no convergence in " +
                   std::to_string(settings().max_cycles) + " cycles (last change / tolerance: coarse " +
                   fmt("%.3g", last_.coarse_change) + ", fine " + fmt("%.3g", last_.fine_change) + ")");
   }

@@ -3,6 +3,7 @@
 // statistics as per-step metrics (stats.csv columns gravity.*).
 #pragma once
 
+#include <cloudfall/massive_particles.hpp>
 #include <cloudfall/params.hpp>
 #include <cloudfall/roles/gravity.hpp>
 
@@ -30,6 +31,11 @@ class MultigridGravityModule final : public Gravity {
   mg::SolveStats last_;
   long long solves_ = 0, unconverged_ = 0;
   double sum_work_ = 0, sum_time_ = 0, sum_cycles_ = 0;
+  MassiveParticles massive_;
+  struct Metrics {
+    MetricHandle cycles_coarse, cycles_fine, work_sweeps, H, fine_cells, coarse_vertices, outliers, converged, seconds;
+    MetricHandle fine_origin[3], fine_n[3], coarse_origin[3];
+  } metrics_;
 };
 
 }  // namespace cloudfall::plugins

@@ -42,23 +42,23 @@ class SphHydro final : public Hydro {
   SphHydro(const Params& p, const RunContext&) : solver_(settings_from(p)) {}
 
   void setup(State& s) override {
-    s.declare_metric("sph.h", "smoothing length (global h, or median h_i in adaptive mode), code units");
-    s.declare_metric("sph.neighbours_median", "median neighbour count within 2h (self included)");
-    s.declare_metric("sph.neighbours_min", "fewest neighbours of any particle");
-    s.declare_metric("sph.neighbours_max", "most neighbours of any particle");
+    metrics_.h = s.declare_metric("sph.h", "smoothing length (global h, or median h_i in adaptive mode), code units");
+    metrics_.median = s.declare_metric("sph.neighbours_median", "median neighbour count within 2h (self included)");
+    metrics_.min = s.declare_metric("sph.neighbours_min", "fewest neighbours of any particle");
+    metrics_.max = s.declare_metric("sph.neighbours_max", "most neighbours of any particle");
     if (solver_.settings().smoothing == sph::Smoothing::Adaptive)
-      s.declare_metric("sph.h_unconverged", "particles whose h iteration did not converge");
+      metrics_.unconverged = s.declare_metric("sph.h_unconverged", "particles whose h iteration did not converge");
   }
 
   void density(State& s) override {
     solver_.density(s);
     const sph::DensityReport& r = solver_.report();
-    s.set_metric("sph.h", r.h);
-    s.set_metric("sph.neighbours_median", r.neighbours_median);
-    s.set_metric("sph.neighbours_min", r.neighbours_min);
-    s.set_metric("sph.neighbours_max", r.neighbours_max);
+    s.set_metric(metrics_.h, r.h);
+    s.set_metric(metrics_.median, r.neighbours_median);
+    s.set_metric(metrics_.min, r.neighbours_min);
+    s.set_metric(metrics_.max, r.neighbours_max);
     if (solver_.settings().smoothing == sph::Smoothing::Adaptive) {
-      s.set_metric("sph.h_unconverged", static_cast<double>(r.unconverged));
+      s.set_metric(metrics_.unconverged, static_cast<double>(r.unconverged));
       if (r.unconverged > 0 && s.log) {
         std::ostringstream msg;
         msg << "sph: " << r.unconverged << " smoothing lengths did not converge in "
@@ -88,6 +88,9 @@ class SphHydro final : public Hydro {
   }
 
   sph::Solver solver_;
+  struct {
+    MetricHandle h, median, min, max, unconverged;
+  } metrics_;
 };
 
 }  // namespace cloudfall::plugins

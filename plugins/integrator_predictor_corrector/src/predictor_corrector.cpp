@@ -27,13 +27,12 @@ class PredictorCorrector final : public Integrator {
     const std::size_t n = p.size();
     resize(n);
     const double h = 0.5 * dt;
-    s.u_start.resize(n);
     const bool energy = d.evolves_energy();
     // predict: r1/2 = r + dt/2 v, v1/2 = v + dt/2 a, u1/2 = u + dt/2 du/dt
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       v0x_[i] = p.vx[i], v0y_[i] = p.vy[i], v0z_[i] = p.vz[i];
-      s.u_start[i] = p.u[i];
+      u0_[i] = p.u[i];
       p.x[i] += h * p.vx[i];
       p.y[i] += h * p.vy[i];
       p.z[i] += h * p.vz[i];
@@ -42,11 +41,12 @@ class PredictorCorrector final : public Integrator {
       p.vz[i] += h * p.az[i];
       if (energy) p.u[i] += h * p.dudt[i];
     }
+    for (ParticleType t : other_types_) predict(p.of(t), buffers_[static_cast<std::size_t>(t)], h);
     d.after_drift(s);
     // evaluate at the midpoint
     d.evaluate(s);
     // energy: the implicit solve of eq. 5.1 (cooling) or u1 = u0 + dt (du/dt)1/2
-    d.energy_update(s, dt);
+    d.energy_update(s, u0_.data(), dt);
     // correct: v1 = v0 + dt a1/2, r1 = r1/2 + dt/2 v1 (= r0 + dt/2 (v0 + v1))
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -60,8 +60,9 @@ class PredictorCorrector final : public Integrator {
       vmx_[i] = 0.5 * (v0x_[i] + p.vx[i]);
       vmy_[i] = 0.5 * (v0y_[i] + p.vy[i]);
       vmz_[i] = 0.5 * (v0z_[i] + p.vz[i]);
-      um_[i] = 0.5 * (s.u_start[i] + p.u[i]);  // ML91 sec. 5: the midpoint energy 0.5 [u(T1) + u(T0)]
+      um_[i] = 0.5 * (u0_[i] + p.u[i]);  // ML91 sec. 5: the midpoint energy 0.5 [u(T1) + u(T0)]
     }
+    for (ParticleType t : other_types_) correct(p.of(t), buffers_[static_cast<std::size_t>(t)], dt);
     d.after_drift(s);
   }
 
@@ -73,6 +74,13 @@ class PredictorCorrector final : public Integrator {
     v.x = xm_.data(), v.y = ym_.data(), v.z = zm_.data();
     v.vx = vmx_.data(), v.vy = vmy_.data(), v.vz = vmz_.data();
     v.u = um_.data();
+    for (ParticleType t : other_types_) {
+      const Buffers& b = buffers_[static_cast<std::size_t>(t)];
+      if (b.xm[0].empty()) continue;
+      DiagnosticView::Set& o = v.other[static_cast<int>(t)];
+      o.x = b.xm[0].data(), o.y = b.xm[1].data(), o.z = b.xm[2].data();
+      o.vx = b.vm[0].data(), o.vy = b.vm[1].data(), o.vz = b.vm[2].data();
+    }
     v.step_fraction = 0.5;
     return v;
   }
@@ -80,11 +88,47 @@ class PredictorCorrector final : public Integrator {
   double dt_factor() const override { return scale_; }
 
  private:
-  void resize(std::size_t n) {
-    for (auto* v : {&v0x_, &v0y_, &v0z_, &xm_, &ym_, &zm_, &vmx_, &vmy_, &vmz_, &um_}) v->resize(n);
+  // The same drift-kick-drift for the particles of the other types (sinks, stars, dark matter).
+  struct Buffers {
+    std::vector<double> v0[3], xm[3], vm[3];
+  };
+  static void predict(ParticleSet& q, Buffers& b, double h) {
+    const std::size_t n = q.size();
+    std::vector<double>* x[3] = {&q.x, &q.y, &q.z};
+    std::vector<double>* v[3] = {&q.vx, &q.vy, &q.vz};
+    std::vector<double>* a[3] = {&q.ax, &q.ay, &q.az};
+    for (int c = 0; c < 3; ++c) {
+      b.v0[c] = *v[c];
+      for (std::size_t i = 0; i < n; ++i) {
+        (*x[c])[i] += h * (*v[c])[i];
+        (*v[c])[i] += h * (*a[c])[i];
+      }
+    }
   }
+  static void correct(ParticleSet& q, Buffers& b, double dt) {
+    const std::size_t n = q.size();
+    const double h = 0.5 * dt;
+    std::vector<double>* x[3] = {&q.x, &q.y, &q.z};
+    std::vector<double>* v[3] = {&q.vx, &q.vy, &q.vz};
+    std::vector<double>* a[3] = {&q.ax, &q.ay, &q.az};
+    for (int c = 0; c < 3; ++c) {
+      b.xm[c] = *x[c];
+      b.vm[c].resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        (*v[c])[i] = b.v0[c][i] + dt * (*a[c])[i];
+        (*x[c])[i] += h * (*v[c])[i];
+        b.vm[c][i] = 0.5 * (b.v0[c][i] + (*v[c])[i]);
+      }
+    }
+  }
+  void resize(std::size_t n) {
+    for (auto* v : {&v0x_, &v0y_, &v0z_, &xm_, &ym_, &zm_, &vmx_, &vmy_, &vmz_, &um_, &u0_}) v->resize(n);
+  }
+  static constexpr ParticleType other_types_[] = {ParticleType::DarkMatter, ParticleType::DarkMatterBackground,
+                                                  ParticleType::Sink, ParticleType::Star, ParticleType::BlackHole};
   double scale_;
-  std::vector<double> v0x_, v0y_, v0z_, xm_, ym_, zm_, vmx_, vmy_, vmz_, um_;
+  std::vector<double> v0x_, v0y_, v0z_, xm_, ym_, zm_, vmx_, vmy_, vmz_, um_, u0_;
+  Buffers buffers_[particle_type_count];
 };
 
 }  // namespace cloudfall::plugins

@@ -1,4 +1,4 @@
-// The base of every physics module and the closed set of roles (architecture.md "Roles").
+// The base of every physics module (architecture.md "Roles"); the roles are in role.hpp.
 #pragma once
 
 #include <limits>
@@ -8,17 +8,10 @@
 #include "cloudfall/export.hpp"
 #include "cloudfall/module_state.hpp"
 #include "cloudfall/particles.hpp"
+#include "cloudfall/role.hpp"
 #include "cloudfall/state.hpp"
 
 namespace cloudfall {
-
-enum class Role { InitialConditions, Eos, Hydro, Gravity, Cooling, Integrator, Diagnostics };
-inline constexpr int role_count = 7;
-
-// YAML section name of a role: "initial_conditions", "eos", ...
-CLOUDFALL_API const char* role_section(Role r);
-// Library prefix of a role: libcf_<prefix>_<name>.so ("ic", "eos", "hydro", ...).
-CLOUDFALL_API const char* role_prefix(Role r);
 
 // One axis of a `cloudfall tabulate` grid.
 struct CLOUDFALL_API TableAxis {
@@ -40,6 +33,9 @@ class CLOUDFALL_API Module {
   virtual void declare_fields(Particles&) {}
   // Called once after the initial conditions exist and before the first evaluation.
   virtual void setup(State&) {}
+  // The scheduler's call at each generic stage the module's role runs in (role.hpp). Each role
+  // class maps it to its own hooks (Hydro: density at Stage::Density, forces at Stage::Forces).
+  virtual void run_stage(Stage, State&) {}
   // Largest time step this module allows now (code units); infinity for no limit.
   virtual double dt_limit(const State&) const { return std::numeric_limits<double>::infinity(); }
   // Called once at the end of the run (summaries to the log).

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -38,7 +39,8 @@ struct CLOUDFALL_API SourceLocation {
 template <class T>
 constexpr ParamType param_type_of() {
   using U = std::decay_t<T>;
-  if constexpr (std::is_same_v<U, bool>) return ParamType::Bool;
+  if constexpr (std::is_enum_v<U>) return ParamType::String;
+  else if constexpr (std::is_same_v<U, bool>) return ParamType::Bool;
   else if constexpr (std::is_integral_v<U>) return ParamType::Integer;
   else if constexpr (std::is_floating_point_v<U>) return ParamType::Real;
   else if constexpr (std::is_same_v<U, Vec3>) return ParamType::Vector3;
@@ -69,8 +71,23 @@ struct CLOUDFALL_API ParamDef {
   std::optional<double> min, max;  // inclusive bounds for Integer/Real (and each RealList item)
   bool min_exclusive = false;
   std::vector<std::string> choices;  // allowed values for String
-  std::string fallback;  // dotted key ("run.seed") whose value is used when this one is not given
+  std::vector<long long> choice_values;  // the enum value of each choice (ParamSpec::choice), else empty
+  std::string fallback;  // dotted key ("run.seed", "hydro.neighbours") whose value is used when this one is not given
   std::string allowed() const;  // human-readable: "a real number >= 0 (K)"
+};
+
+// A rule between the keys of one section, checked with the rest of the file and reported at the
+// key that breaks it.
+struct CLOUDFALL_API ParamRule {
+  enum class Kind {
+    Exclusive,  // at most one of `keys` given
+    OnlyWith,   // keys[0] given only when keys[1] is given (and equals `value`, if not empty)
+    Ordered,    // keys[0] < keys[1] (reals or integers) when both have values
+  };
+  Kind kind = Kind::Exclusive;
+  std::vector<std::string> keys;
+  std::string value;
+  std::string describe() const;  // one line for `cloudfall describe`
 };
 
 class ParamSpec;
@@ -119,6 +136,24 @@ class CLOUDFALL_API ParamSpec {
     d.required = true;
     return add(std::move(d));
   }
+  // A string parameter whose words map straight to an enum: Params::get<E>(key) returns the enum.
+  //   s.choice("sizing", Sizing::Budget, {{"budget", Sizing::Budget}, {"cells", Sizing::Cells}}, "...");
+  template <class E>
+  ParamBuilder choice(const std::string& key, E default_value, const std::vector<std::pair<std::string, E>>& options,
+                      const std::string& doc) {
+    static_assert(std::is_enum_v<E>, "choice() maps words to an enum");
+    ParamDef d;
+    d.name = key;
+    d.type = ParamType::String;
+    d.doc = doc;
+    for (const auto& [word, value] : options) {
+      d.choices.push_back(word);
+      d.choice_values.push_back(static_cast<long long>(value));
+      if (value == default_value) d.default_value = ParamValue(word);
+    }
+    if (!d.default_value) throw Error("parameter '" + key + "': the default is not one of the choices");
+    return add(std::move(d));
+  }
   // A parameter with no default that may be left out (check Params::has before get).
   template <class T>
   ParamBuilder optional_unset(const std::string& key, const std::string& doc) {
@@ -134,11 +169,22 @@ class CLOUDFALL_API ParamSpec {
   const std::vector<ParamDef>& params() const { return params_; }
   ParamDef& at(std::size_t i) { return params_[i]; }
 
+  // Rules between keys (checked by the core with every other error of the file). Each key must
+  // already be declared.
+  ParamSpec& exclusive(std::vector<std::string> keys);  // give at most one of them
+  // `key` may be given only when `other` is given (and, when `value` is not empty, has that value).
+  ParamSpec& only_with(const std::string& key, const std::string& other, const std::string& value = "");
+  ParamSpec& ordered(const std::string& lower, const std::string& upper);  // lower < upper
+  const std::vector<ParamRule>& rules() const { return rules_; }
+  // The rules that `values` break, as (key to blame, message) pairs.
+  std::vector<std::pair<std::string, std::string>> broken_rules(const class Params& values) const;
+
   std::string name;         // the plugin (or core section) name
   std::string description;  // one line
 
  private:
   std::vector<ParamDef> params_;
+  std::vector<ParamRule> rules_;
 };
 
 // Resolved parameters of one section, every default filled in, each value with its location.
@@ -147,21 +193,27 @@ class CLOUDFALL_API Params {
   Params() = default;
   explicit Params(std::string section) : section_(std::move(section)) {}
 
+  // The value, typed; an enum for a choice() parameter. Reading a key the spec does not declare, or
+  // with another type than declared, is a plugin bug reported with the plugin, the key and both types.
   template <class T>
   T get(const std::string& key) const {
-    const ParamValue& v = value(key);
     using U = std::decay_t<T>;
-    if constexpr (std::is_same_v<U, bool>) {
-      if (auto p = std::get_if<bool>(&v)) return *p;
-    } else if constexpr (std::is_integral_v<U>) {
-      if (auto p = std::get_if<long long>(&v)) return static_cast<U>(*p);
-    } else if constexpr (std::is_floating_point_v<U>) {
-      if (auto p = std::get_if<double>(&v)) return static_cast<U>(*p);
-      if (auto p = std::get_if<long long>(&v)) return static_cast<U>(*p);
+    if constexpr (std::is_enum_v<U>) {
+      return static_cast<U>(enum_value(key));
     } else {
-      if (auto p = std::get_if<U>(&v)) return *p;
+      const ParamValue& v = value(key);
+      if constexpr (std::is_same_v<U, bool>) {
+        if (auto p = std::get_if<bool>(&v)) return *p;
+      } else if constexpr (std::is_integral_v<U>) {
+        if (auto p = std::get_if<long long>(&v)) return static_cast<U>(*p);
+      } else if constexpr (std::is_floating_point_v<U>) {
+        if (auto p = std::get_if<double>(&v)) return static_cast<U>(*p);
+        if (auto p = std::get_if<long long>(&v)) return static_cast<U>(*p);
+      } else {
+        if (auto p = std::get_if<U>(&v)) return *p;
+      }
+      wrong_type(key, param_type_of<U>());
     }
-    error(key, "internal: parameter read with the wrong type");
   }
 
   bool has(const std::string& key) const;    // a value is present (given, fallback or default)
@@ -172,7 +224,10 @@ class CLOUDFALL_API Params {
   // Raise a ConfigError pointing at this key's line: "file:line:col: section.key: message".
   [[noreturn]] void error(const std::string& key, const std::string& message) const;
 
-  // Used by the core when resolving a configuration.
+  // Used by the core when resolving a configuration: the spec the values were checked against
+  // (kept for choice() enums and for the messages above), and each value.
+  void bind(const ParamSpec& spec);
+  const ParamSpec* spec() const { return spec_.get(); }
   void set(const std::string& key, ParamValue value, SourceLocation loc, bool given);
   const ParamValue& value(const std::string& key) const;
   std::vector<std::string> keys() const;
@@ -183,8 +238,11 @@ class CLOUDFALL_API Params {
     SourceLocation location;
     bool given = false;
   };
+  long long enum_value(const std::string& key) const;
+  [[noreturn]] void wrong_type(const std::string& key, ParamType asked) const;
   std::string section_;
   std::map<std::string, Entry> entries_;
+  std::shared_ptr<const ParamSpec> spec_;
 };
 
 }  // namespace cloudfall

@@ -1,7 +1,16 @@
 // The particle store: structure of arrays, double precision, owned by the core.
 // Hot loops read the raw contiguous arrays (x.data(), ...), never per-particle objects.
+//
+// Particles of several types live side by side, each type in its own set with its own count and
+// fields (as SWIFT keeps parts, gparts, sinks and sparts apart). `Particles` itself is the gas
+// (its size() is the number of gas particles, so hydro, EOS and cooling loops read it directly);
+// the other types are ParticleSets reached with of(type). The type numbers are GADGET's and
+// SWIFT's, used as /PartTypeN in snapshots: 0 gas, 1 dark matter, 2 background dark matter,
+// 3 sinks, 4 stars, 5 black holes. Gravity acts on every massive particle of every type
+// (massive_sets()); hydro on the gas only.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,6 +19,14 @@
 
 namespace cloudfall {
 
+enum class ParticleType : int { Gas = 0, DarkMatter = 1, DarkMatterBackground = 2, Sink = 3, Star = 4, BlackHole = 5 };
+inline constexpr int particle_type_count = 6;
+inline constexpr ParticleType all_particle_types[] = {ParticleType::Gas,  ParticleType::DarkMatter,
+                                                      ParticleType::DarkMatterBackground, ParticleType::Sink,
+                                                      ParticleType::Star, ParticleType::BlackHole};
+// "gas", "dark_matter", "dark_matter_background", "sinks", "stars", "black_holes".
+CLOUDFALL_API const char* particle_type_name(ParticleType t);
+
 // A per-particle field a module adds to the fixed set; written to snapshots when `output`.
 struct CLOUDFALL_API FieldInfo {
   std::string name;        // snapshot dataset name, e.g. "H2DissociationFraction"
@@ -17,6 +34,14 @@ struct CLOUDFALL_API FieldInfo {
   std::string unit;        // physical unit of the stored value, e.g. "K", "1", "code_length"
   std::string doc;         // one line
   bool output = true;
+};
+
+// What declare() returns: the field's place in its set. Look the data up with set.data(handle)
+// (constant time) once per stage, never by name in a step.
+struct CLOUDFALL_API FieldHandle {
+  int index = -1;
+  ParticleType type = ParticleType::Gas;
+  bool valid() const { return index >= 0; }
 };
 
 // Periodic box for tests that need one (shock tubes); clouds and disks have open boundaries.
@@ -28,41 +53,81 @@ struct CLOUDFALL_API Domain {
   double length(int d) const { return hi[d] - lo[d]; }
 };
 
-class CLOUDFALL_API Particles {
+// The fields every particle of every type has, and the fields modules register for the type.
+class CLOUDFALL_API ParticleSet {
  public:
-  Particles();
-  ~Particles();
+  explicit ParticleSet(ParticleType type = ParticleType::Gas);
+  virtual ~ParticleSet();
+  ParticleSet(const ParticleSet&) = default;
+  ParticleSet& operator=(const ParticleSet&) = default;
 
+  ParticleType type() const { return type_; }
   std::size_t size() const { return id.size(); }
-  void resize(std::size_t n);  // resizes the fixed and the registered fields
+  bool empty() const { return id.empty(); }
+  virtual void resize(std::size_t n);  // resizes the fixed and the registered fields
 
-  // Registered fields: declare before the initial conditions allocate; then look up by name.
-  void declare(const FieldInfo& info);
+  // Registered fields: declare before the initial conditions allocate (declaring the same name
+  // and shape twice shares it); then reach the data through the handle.
+  FieldHandle declare(const FieldInfo& info);
+  double* data(FieldHandle f);
+  const double* data(FieldHandle f) const;
+  // By name, for I/O and tests (a linear search: not for a step's loops).
   bool has_field(const std::string& name) const;
-  double* field(const std::string& name);  // n * components contiguous values
+  FieldHandle find_field(const std::string& name) const;  // invalid handle if none
+  double* field(const std::string& name);  // n * components contiguous values; throws if none
   const double* field(const std::string& name) const;
   const std::vector<FieldInfo>& extra_fields() const { return extra_info_; }
 
-  // The fixed fields (code units unless noted).
-  std::vector<std::int64_t> id;
+  // The fixed fields (code units).
+  std::vector<std::int64_t> id;    // unique over all types
   std::vector<double> x, y, z;     // position
   std::vector<double> vx, vy, vz;  // velocity
   std::vector<double> ax, ay, az;  // acceleration (hydro + gravity)
   std::vector<double> m;           // mass
-  std::vector<double> h;           // smoothing length
-  std::vector<double> rho;         // density
-  std::vector<double> u;           // specific internal energy
-  std::vector<double> dudt;        // its rate (the SPH sum Q of eq. 5.1 when cooling is implicit)
-  std::vector<double> P;           // pressure
-  std::vector<double> cs;          // sound speed
-  std::vector<double> T;           // temperature [K]
+  std::vector<double> h;           // gas: smoothing length; other types: softening (or accretion) length
   std::vector<double> phi;         // gravitational potential (specific)
 
-  Domain domain;
+ protected:
+  ParticleType type_;
 
  private:
   std::vector<FieldInfo> extra_info_;
   std::vector<std::vector<double>> extra_data_;
+};
+
+// The gas (the set every existing loop reads), plus the sets of the other types.
+class CLOUDFALL_API Particles : public ParticleSet {
+ public:
+  Particles();
+  ~Particles() override;
+  Particles(const Particles&) = default;
+  Particles& operator=(const Particles&) = default;
+
+  void resize(std::size_t n) override;  // the gas count
+
+  // The gas-only fields (code units unless noted).
+  std::vector<double> rho;   // density
+  std::vector<double> u;     // specific internal energy
+  std::vector<double> dudt;  // its rate (the SPH sum Q of eq. 5.1 plus heating)
+  std::vector<double> P;     // pressure
+  std::vector<double> cs;    // sound speed
+  std::vector<double> T;     // temperature [K]
+
+  // The set of a type (the gas is this object itself).
+  ParticleSet& of(ParticleType t);
+  const ParticleSet& of(ParticleType t) const;
+  ParticleSet& sinks() { return of(ParticleType::Sink); }
+  const ParticleSet& sinks() const { return of(ParticleType::Sink); }
+  // Every non-empty set in type order (gas first): what gravity and the integrator act on.
+  std::vector<ParticleSet*> massive_sets();
+  std::vector<const ParticleSet*> massive_sets() const;
+  std::size_t total_size() const;  // particles of every type
+  std::int64_t next_id() const;    // one above the largest id of any type (0 when empty)
+
+  Domain domain;
+
+ private:
+  std::array<ParticleSet, particle_type_count> others_;  // [0] unused: the gas is *this
 };
 
 }  // namespace cloudfall

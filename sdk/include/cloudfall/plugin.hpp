@@ -25,17 +25,19 @@ namespace cloudfall {
 
 inline constexpr std::uint32_t plugin_stamp_magic = 0xC10DFA11u;
 
-// Plain data, so that the host can read it whatever the plugin was built with.
+// Plain data, so that the host can read it whatever the plugin was built with. The first two
+// fields keep their place in every ABI, so that a plugin of another ABI is named and refused.
 struct PluginStamp {
   std::uint32_t magic;
   std::uint32_t abi;         // CLOUDFALL_SDK_ABI of the SDK the plugin was built against
   std::uint32_t real_size;   // sizeof(double)
   std::uint32_t index_size;  // sizeof(std::size_t)
   std::uint32_t cxx11_abi;   // _GLIBCXX_USE_CXX11_ABI
-  std::uint32_t role;        // cloudfall::Role
+  std::uint32_t reserved;    // 0
   const char* sdk_version;
   const char* name;          // the YAML name
   const char* version;       // the plugin's own version
+  const char* role;          // the role's name (role.hpp), e.g. "gravity"
 };
 
 using PluginCreateFn = Module* (*)(const Params&, const RunContext&);
@@ -43,7 +45,7 @@ using PluginDescribeFn = ParamSpec (*)();
 
 struct PluginDescriptor {
   const char* name;
-  Role role;
+  const char* role;  // the role's name
   const char* version;
   PluginDescribeFn describe;  // parameter schema; its description is the plugin's one-liner
   PluginCreateFn create;      // new instance (owned by the host, deleted before the library closes)
@@ -62,10 +64,11 @@ struct PluginDescriptor {
       static_cast<std::uint32_t>(sizeof(double)),                                                   \
       static_cast<std::uint32_t>(sizeof(std::size_t)),                                              \
       static_cast<std::uint32_t>(_GLIBCXX_USE_CXX11_ABI),                                           \
-      static_cast<std::uint32_t>(Class::role),                                                      \
+      0u,                                                                                           \
       CLOUDFALL_SDK_VERSION,                                                                        \
       Name,                                                                                         \
-      Version};                                                                                     \
+      Version,                                                                                      \
+      Class::role};                                                                                 \
   namespace cloudfall_plugin_entry {                                                                \
   static ::cloudfall::Module* create(const ::cloudfall::Params& p, const ::cloudfall::RunContext& c) { \
     return new Class(p, c);                                                                         \

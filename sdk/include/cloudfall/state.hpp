@@ -1,7 +1,6 @@
 // What a module sees of the run: the particles, the units, the time, shared services.
 #pragma once
 
-#include <map>
 #include <string>
 #include <vector>
 
@@ -31,41 +30,67 @@ struct CLOUDFALL_API RunContext {
   std::string config_dir;      // folder of the YAML file (for relative paths)
 };
 
+// What declare_metric returns: the metric's column. Set it with State::set_metric(handle, value).
+struct CLOUDFALL_API MetricHandle {
+  int index = -1;
+  bool valid() const { return index >= 0; }
+};
+
+namespace core {
+class StateControl;  // the core's write access to the bookkeeping below
+}
+
 class CLOUDFALL_API State {
  public:
   State();
   ~State();
+  State(const State&) = default;
+  State& operator=(const State&) = default;
 
   Particles particles;
   UnitSystem units;
   Log* log = nullptr;
 
-  double time = 0;     // code units
-  double dt = 0;       // the step being taken
-  long long step = 0;
-  double e_rad = 0;    // energy removed by cooling so far, to the end of the last step (code units)
-  double e_rad_last_step = 0;  // of which in the last step
+  // The core's bookkeeping, read-only to modules.
+  double time() const { return time_; }  // code units; during a step, its start (the core adds dt after)
+  double dt() const { return dt_; }      // the step being taken
+  long long step() const { return step_; }  // steps completed
+  // Net energy removed by cooling (minus heating) so far, to the end of the last step, and the
+  // part of it from the last step (code units).
+  double e_rad() const { return e_rad_; }
+  double e_rad_last_step() const { return e_rad_last_step_; }
+  const std::string& output_dir() const { return output_dir_; }  // the run's folder ("" outside a run)
 
-  // The run's equation of state (null when none): cooling asks it for u(T, rho) in the implicit solve.
+  // The run's equation of state (null when none): cooling asks it for u(T, rho) and the composition.
   const Eos* eos = nullptr;
   // The run's cooling module (null when none), for diagnostics that need a cooling time.
   const Cooling* cooling = nullptr;
 
   // Per-step numbers a module reports ("gravity.cycles", "cooling.evals_mean", ...). Declare a
-  // metric once in setup(); its latest value is written as an extra stats.csv column.
-  void declare_metric(const std::string& name, const std::string& doc);
-  void set_metric(const std::string& name, double value);
+  // metric once in setup() and keep the handle; its latest value is written as an extra
+  // stats.csv column. Declaring the same name twice returns the same handle.
+  MetricHandle declare_metric(const std::string& name, const std::string& doc);
+  void set_metric(MetricHandle m, double value) {
+    if (m.index < 0 || static_cast<std::size_t>(m.index) >= metric_values_.size()) bad_metric(m);
+    metric_values_[static_cast<std::size_t>(m.index)] = value;
+  }
   const std::vector<std::string>& metric_names() const { return metric_names_; }
-  double metric(const std::string& name) const;
+  double metric(MetricHandle m) const;
+  double metric(const std::string& name) const;  // 0 if not declared
   const std::string& metric_doc(const std::string& name) const;
 
-  // Scratch copy of u at the start of the step (filled by the integrator before an energy update).
-  std::vector<double> u_start;
-
  private:
+  friend class core::StateControl;
+  [[noreturn]] static void bad_metric(MetricHandle m);
+  double time_ = 0;
+  double dt_ = 0;
+  long long step_ = 0;
+  double e_rad_ = 0;
+  double e_rad_last_step_ = 0;
+  std::string output_dir_;
   std::vector<std::string> metric_names_;
-  std::map<std::string, double> metrics_;
-  std::map<std::string, std::string> metric_docs_;
+  std::vector<double> metric_values_;
+  std::vector<std::string> metric_docs_;
 };
 
 }  // namespace cloudfall

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -24,6 +27,8 @@ inline Params resolve_params(const ParamSpec& spec,
     if (!spec.find(key)) throw std::logic_error("test sets unknown key " + key);
     p.set(key, value, SourceLocation{}, true);
   }
+  p.bind(spec);
+  for (const auto& [key, message] : spec.broken_rules(p)) p.error(key, message);  // as the core would
   return p;
 }
 
@@ -46,6 +51,24 @@ Particles generate_ic(std::initializer_list<std::pair<std::string, ParamValue>> 
   ParticleBuilder b(state.particles);
   ic.generate(b, state);
   return std::move(state.particles);
+}
+
+// The columns of a run's stats.csv by name (the header's names); throws if the file cannot be read.
+inline std::map<std::string, std::vector<double>> read_stats_csv(const std::string& file) {
+  std::ifstream f(file);
+  if (!f) throw std::runtime_error("cannot read " + file);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k) cols[names[k]].push_back(std::stod(c));
+  }
+  return cols;
 }
 
 // Kolmogorov-Smirnov distance of a sample from the distribution function cdf.

@@ -27,7 +27,7 @@ class PointMass final : public cloudfall::Gravity {
         centre_(p.get<cloudfall::Vec3>("position")),
         factor_(p.get<double>("dt_factor")) {}
 
-  void setup(cloudfall::State& s) override { s.declare_metric("point_mass.a_max", "largest |a| it exerts"); }
+  void setup(cloudfall::State& s) override { a_max_metric_ = s.declare_metric("point_mass.a_max", "largest |a| it exerts"); }
 
   // Adds to the acceleration and writes the potential (code units, G = 1).
   void accelerations(cloudfall::State& s) override {
@@ -47,7 +47,7 @@ class PointMass final : public cloudfall::Gravity {
       amax = std::max(amax, f * std::sqrt(r2 - eps2_));
     }
     a_max_ = amax;
-    s.set_metric("point_mass.a_max", amax);
+    s.set_metric(a_max_metric_, amax);
   }
 
   double dt_limit(const cloudfall::State&) const override {
@@ -56,6 +56,7 @@ class PointMass final : public cloudfall::Gravity {
   }
 
  private:
+  cloudfall::MetricHandle a_max_metric_;
   double mass_, eps2_;
   cloudfall::Vec3 centre_;
   double factor_;

@@ -7,14 +7,21 @@ namespace cloudfall {
 
 class CLOUDFALL_API Cooling : public Module {
  public:
-  static constexpr Role role = Role::Cooling;
+  static constexpr const char* role = "cooling";
+  static RoleInfo role_info() {
+    return {role, role, "cooling", "radiative cooling, one module solved implicitly over the step (ML91 sec. 5); explicit terms go in heating",
+            true, 1, {}, &is_role_instance<Cooling>};
+  }
   ~Cooling() override;
-  // The implicit energy update over dt (eq. 5.1). On entry: s.u_start holds u at the start of the
-  // step (its temperature is s.eos->T_of_u(u_start, rho)), particles.dudt the SPH heating Q at the
-  // midpoint, rho the midpoint density, and T the temperature the EOS gave the midpoint state.
-  // On exit: particles.u = u at the end of the step and particles.T its temperature. The core
-  // accounts the radiated energy as sum m (u_start + dt Q - u).
-  virtual void energy_update(State& s, double dt) = 0;
+  // The implicit energy update over dt (eq. 5.1), called by the integrator's Driver::energy_update.
+  // On entry: u_start[i] is u at the start of the step (its temperature is
+  // s.eos->T_of_u(u_start[i], rho[i])), particles.dudt the explicit heating Q at the midpoint (the
+  // SPH sum plus every heating module's rate), rho the midpoint density, and T the temperature the
+  // EOS gave the midpoint state. On exit: particles.u = u at the end of the step and particles.T
+  // its temperature. The core accounts the radiated energy as sum m (u_start + dt Q - u).
+  // One cooling module per run: its solve is implicit in the whole net rate (heating terms that
+  // are functions of rho and T belong to the heating role, treated explicitly like Q).
+  virtual void energy_update(State& s, const double* u_start, double dt) = 0;
   // The cooling time rho u / |Lambda - Gamma| (code time units; infinity where nothing cools) of
   // gas at temperature T [K], code density rho and specific energy u (code units), for diagnostics.
   virtual double cooling_time(const State& s, double T, double rho, double u) const = 0;

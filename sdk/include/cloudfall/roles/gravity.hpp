@@ -7,10 +7,16 @@ namespace cloudfall {
 
 class CLOUDFALL_API Gravity : public Module {
  public:
-  static constexpr Role role = Role::Gravity;
+  static constexpr const char* role = "gravity";
+  static RoleInfo role_info() {
+    return {role, role, "gravity", "self-gravity (or an external field) of every massive particle", false, 1,
+            {Stage::Gravity}, &is_role_instance<Gravity>};
+  }
   ~Gravity() override;
-  // Adds the gravitational acceleration to a and writes the specific potential phi.
+  // Stage::Gravity of each evaluation: adds the gravitational acceleration to a and writes the
+  // specific potential phi of every massive particle, of every type (particles.massive_sets()).
   virtual void accelerations(State& s) = 0;
+  void run_stage(Stage st, State& s) override;
 };
 
 }  // namespace cloudfall

@@ -7,12 +7,18 @@ namespace cloudfall {
 
 class CLOUDFALL_API Hydro : public Module {
  public:
-  static constexpr Role role = Role::Hydro;
+  static constexpr const char* role = "hydro";
+  static RoleInfo role_info() {
+    return {role, role, "hydro", "hydrodynamics of the gas particles: density, pressure forces, heating", false, 1,
+            {Stage::Density, Stage::Forces}, &is_role_instance<Hydro>};
+  }
   ~Hydro() override;
-  // Density (and smoothing lengths) at the current positions.
+  // Stage::Density: density (and smoothing lengths) of the gas at the current positions.
   virtual void density(State& s) = 0;
-  // Adds the hydrodynamic acceleration to a; sets dudt to the SPH energy sum (eq. 2.7 without Lambda).
+  // Stage::Forces (after the EOS has set P and c_s from this density): adds the hydrodynamic
+  // acceleration to a; sets dudt to the SPH energy sum (eq. 2.7 without Lambda).
   virtual void forces(State& s) = 0;
+  void run_stage(Stage st, State& s) override;
 };
 
 }  // namespace cloudfall

@@ -18,17 +18,25 @@ class CLOUDFALL_API ParticleBuilder {
   // specific energy (tests in code units); the EOS then reports T. Returns its index.
   std::size_t add(const Vec3& pos, const Vec3& vel, double mass, double T_kelvin,
                   double u = std::numeric_limits<double>::quiet_NaN());
-  std::size_t count() const;
+  // Add one particle of another type (sink, star, dark matter; code units); `h` is its softening
+  // (or accretion) length. Returns its index in that type's set. IDs are unique over all types.
+  std::size_t add_particle(ParticleType type, const Vec3& pos, const Vec3& vel, double mass, double h);
+  std::size_t count() const;  // gas particles so far
   Particles& particles() { return *p_; }
   void set_domain(const Domain& d);
 
  private:
   Particles* p_;
+  std::int64_t next_id_;
 };
 
 class CLOUDFALL_API InitialConditions : public Module {
  public:
-  static constexpr Role role = Role::InitialConditions;
+  static constexpr const char* role = "initial_conditions";
+  static RoleInfo role_info() {
+    return {role, role, "ic", "the particles at t = 0 (a list is applied in order)", true, 0, {},
+            &is_role_instance<InitialConditions>};
+  }
   ~InitialConditions() override;
   // Append this module's particles; `state` gives the units and the run's seed.
   virtual void generate(ParticleBuilder& builder, const State& state) = 0;

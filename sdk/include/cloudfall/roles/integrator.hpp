@@ -9,12 +9,14 @@ namespace cloudfall {
 class CLOUDFALL_API Driver {
  public:
   virtual ~Driver();
-  // Derivatives at the current positions/velocities/energies: clears a and dudt, then density,
-  // EOS, hydro forces, gravity. Afterwards a, dudt, rho, P, cs, T, phi belong to this state.
+  // Derivatives at the current positions/velocities/energies: clears a, dudt and phi of every
+  // type, then the evaluation stages (role.hpp: density, EOS, hydro forces, gravity, heating
+  // sources). Afterwards a, dudt, rho, P, cs, T, phi belong to this state.
   virtual void evaluate(State& s) = 0;
-  // The energy update over dt: the cooling modules' implicit solve if any, else u += dt * dudt.
-  // Expects s.u_start = u at the start of the step. Does nothing when the EOS does not evolve u.
-  virtual void energy_update(State& s, double dt) = 0;
+  // The energy update over dt from u_start (u of every gas particle at the start of the step, an
+  // array the integrator keeps): the cooling module's implicit solve if any, else
+  // u = u_start + dt * dudt. Does nothing when the EOS does not evolve u.
+  virtual void energy_update(State& s, const double* u_start, double dt) = 0;
   // After positions moved: wrap periodic coordinates.
   virtual void after_drift(State& s) = 0;
   // False when u is not evolved (isothermal EOS, or no EOS).
@@ -25,9 +27,15 @@ class CLOUDFALL_API Driver {
 // velocities and energies that belong with the potential in particles.phi. Null pointers mean the
 // particle arrays themselves.
 struct CLOUDFALL_API DiagnosticView {
+  struct Set {
+    const double *x = nullptr, *y = nullptr, *z = nullptr;
+    const double *vx = nullptr, *vy = nullptr, *vz = nullptr;
+  };
+  // The gas (and its u), and the other particle types by type number (index 0 unused).
   const double *x = nullptr, *y = nullptr, *z = nullptr;
   const double *vx = nullptr, *vy = nullptr, *vz = nullptr;
   const double* u = nullptr;
+  Set other[particle_type_count];
   // Where the instant lies within the step just taken (1 = its end, 0.5 = its midpoint), so that the
   // radiated energy of the same instant, e_rad - (1 - step_fraction) * e_rad_last_step, pairs with it.
   double step_fraction = 1.0;
@@ -35,11 +43,15 @@ struct CLOUDFALL_API DiagnosticView {
 
 class CLOUDFALL_API Integrator : public Module {
  public:
-  static constexpr Role role = Role::Integrator;
+  static constexpr const char* role = "integrator";
+  static RoleInfo role_info() {
+    return {role, role, "integrator", "the time-step scheme: calls the core's stages in its own order", false, 1,
+            {}, &is_role_instance<Integrator>};
+  }
   ~Integrator() override;
-  // Advance the state by dt. On entry the derivatives (a, dudt) of the current state are known.
-  // On exit time is not yet advanced (the core adds dt); diagnostic_view() describes a consistent
-  // instant of the step just taken.
+  // Advance every particle of every type (particles.massive_sets()) by dt. On entry the
+  // derivatives (a, dudt) of the current state are known. On exit time is not yet advanced (the
+  // core adds dt); diagnostic_view() describes a consistent instant of the step just taken.
   virtual void step(State& s, Driver& d, double dt) = 0;
   virtual DiagnosticView diagnostic_view() const { return {}; }
   // Safety factor applied to the smallest of the modules' time-step limits (1: use them as they are).
