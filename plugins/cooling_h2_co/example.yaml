@@ -23,7 +23,7 @@ cooling:
   co: true
   h2_h: true
   h2_h2: true
-  cosmic_rays: false             # molecular.md 2.6
+  cosmic_rays: false             # docs/physics/cooling.md §7
   cr_coefficient: 6.4e-28        # erg/s per H2
   T_cutoff: 5 K                  # Lambda = 0 at and below
   T_cutoff_h2: 50 K              # H2 terms = 0 below

@@ -1,4 +1,4 @@
-# Pressure-free collapse of a cold uniform sphere under direct-sum gravity (physics.md §4).
+# Pressure-free collapse of a cold uniform sphere under direct-sum gravity (docs/physics/gravity.md §2).
 # Every shell of a uniform sphere reaches the centre at t_ff = pi / (2 sqrt 2) = 1.1107 tau.
 #   cloudfall run plugins/gravity_direct/example.yaml
 run:     {end_time: 0.9, max_steps: 100000, seed: 1, dt_max: 0.005}   # code units (tau)

@@ -1,4 +1,4 @@
-# `cloudfall check` on every run file in configs/ (architecture.md: CI checks every config).
+# `cloudfall check` on every run file in configs/ (docs/architecture.md: CI checks every config).
 file(GLOB_RECURSE configs "${SOURCE_DIR}/configs/*.yaml")
 list(LENGTH configs n)
 if(n LESS 10)

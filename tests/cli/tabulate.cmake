@@ -1,4 +1,4 @@
-# `cloudfall tabulate`: the required columns, cgs values against molecular.md sec. 5 anchors, and
+# `cloudfall tabulate`: the required columns, cgs values against the anchors of docs/physics/molecular_eos.md §10 and cooling.md §11, and
 # clear errors for a bad option.
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

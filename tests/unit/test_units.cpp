@@ -22,7 +22,7 @@ Eq91 eq91(double M_msun, double R_pc) {
 TEST_CASE("eq. 9.1 coefficients are reproduced with the paper's solar mass", "[units]") {
   // ML91 computed eq. 9.1 with M_sun = 2.0e33 g; with that value our derivation from G, M and R
   // must agree to 0.5% (the issue's tolerance; the paper prints 4 significant figures and is
-  // internally consistent to 0.3%, molecular.md sec. 4.3).
+  // internally consistent to 0.3%, docs/physics/initial_conditions.md §1).
   const auto u = UnitSystem::from_mass_length(1.0e4 * 2.0e33, 12.6 * constants::parsec);
   const auto e = eq91(1.0e4, 12.6);
   CHECK(u.time_s == Approx(e.time).epsilon(0.005));
@@ -42,7 +42,7 @@ TEST_CASE("with the modern solar mass the coefficients differ only by the mass r
   CHECK(u.velocity_cm_s / std::sqrt(r) == Approx(e.velocity).epsilon(0.005));
   CHECK(u.density_g_cm3 / r == Approx(e.density).epsilon(0.005));
   CHECK(u.specific_energy_erg_g / r == Approx(e.energy).epsilon(0.005));
-  // molecular.md sec. 4.3 table, computed independently (M_sun = 1.989e33): 4 figures.
+  // docs/physics/initial_conditions.md §1 table, computed independently (M_sun = 1.989e33): 4 figures.
   CHECK(u.time_s == Approx(2.1041e14).epsilon(2e-4));
   CHECK(u.velocity_cm_s == Approx(1.8478e5).epsilon(2e-4));
   CHECK(u.density_g_cm3 == Approx(3.3842e-22).epsilon(2e-4));
@@ -56,7 +56,7 @@ TEST_CASE("code units are self-consistent", "[units]") {
   CHECK(u.velocity_cm_s * u.time_s == Approx(u.length_cm).epsilon(1e-12));
   CHECK(u.specific_energy_erg_g == Approx(u.velocity_cm_s * u.velocity_cm_s).epsilon(1e-12));
   CHECK(u.pressure_dyn_cm2 == Approx(u.density_g_cm3 * u.specific_energy_erg_g).epsilon(1e-12));
-  // The free-fall time of the standard cloud: (pi^2/8)^1/2 tau = 7.41e6 yr (physics.md sec. 6).
+  // The free-fall time of the standard cloud: (pi^2/8)^1/2 tau = 7.41e6 yr (docs/physics/stability.md §6).
   const auto s = UnitSystem::from_mass_length(1.0e4 * constants::M_sun, 12.6 * constants::parsec);
   CHECK(std::sqrt(constants::pi * constants::pi / 8.0) * s.time_s / constants::year == Approx(7.41e6).epsilon(2e-3));
 }

@@ -1,5 +1,5 @@
 // Plugin name -> shared library on a search path; stamp check; registry of descriptors; module
-// instances that never outlive their library (architecture.md "Plugins").
+// instances that never outlive their library (docs/architecture.md "Plugins").
 #pragma once
 
 #include "cloudfall/export.hpp"

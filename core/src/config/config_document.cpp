@@ -1,4 +1,4 @@
-// Parsing and validating the run file (architecture.md "Parameters"; issue 2 "Configuration").
+// Parsing and validating the run file (docs/architecture.md "Parameters"; issue 2 "Configuration").
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>

@@ -170,7 +170,7 @@ void H2CoCooling::energy_update(State& s, double dt) {
     reduction(max : evaluations_max, substeps_max) reduction(min : t_cool_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
     const auto i = static_cast<std::size_t>(si);
-    const double rho_code = p.rho[i];  // rho_half on entry (molecular.md 1.7(2): u(T1) at rho_half)
+    const double rho_code = p.rho[i];  // rho_half on entry (docs/physics/molecular_eos.md §9(2): u(T1) at rho_half)
     cooling::ImplicitEnergyStep step;
     step.rho = rho_code * rho_unit;
     step.n = step.rho * nH_per_rho;
@@ -265,7 +265,7 @@ Table H2CoCooling::tabulate(const std::vector<std::vector<double>>& axes) const 
   gas.X = X_;
   gas.Y = Y_;
   Table t;
-  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (molecular.md 2.7).
+  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (docs/physics/cooling.md §9).
   t.columns = {"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2", "lambda_h2_h", "heating_cr", "t_cool",
                "y"};
   for (double n_tot : axes.at(0)) {

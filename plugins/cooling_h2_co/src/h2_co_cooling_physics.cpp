@@ -27,7 +27,7 @@ double decay(double x) { return x > 700.0 ? 0.0 : std::exp(-x); }
 
 // Harmonic-mean combination of the LTE rate per molecule w [erg/s] with the low-density rate
 // a = n(c) L(c, n->0) [erg/s] (eqs. 4.4-4.5, HM79 6.36): n(c) L(c) = w a / (w + a); zero if
-// either vanishes (molecular.md 2.2 division-safe form).
+// either vanishes (docs/physics/cooling.md §3, division-safe form).
 double harmonic(double w, double a) { return (w > 0.0 && a > 0.0) ? w * a / (w + a) : 0.0; }
 
 // LTE rotational rate per H2 molecule (HM79 6.37; ML91 eq. 4.6 prints L_r(H) = W_r/n(H))
@@ -76,7 +76,7 @@ double gamma_rot_h(int J, double T) {
 
 double gamma_rot_h2(int J, double T) {
   // [HM79 via 1 code] unverified: found only in one public Python re-implementation of ML91;
-  // cross-checked against Glover & Abel (2008) to 14% at 1000 K (molecular.md 2.4).
+  // cross-checked against Glover & Abel (2008) to 14% at 1000 K (docs/physics/cooling.md §5).
   const double T3 = T / 1000.0;
   return (3.3e-12 + 6.6e-12 * T3) * 0.276 * J * J * std::exp(-std::pow(J / 3.18, 1.7));
 }
@@ -86,7 +86,7 @@ TemperatureFunctions temperature_functions(double T, const CoolingOptions& optio
   if (!(T > 0.0)) return f;
   const double T3 = T / 1000.0;
   const double de31 = options.delta_e31_in_e1 * h2_e1;
-  // eq. 4.2 times n_tot (compact form, molecular.md 2.1): 4 k T^2 A0 / 2.76
+  // eq. 4.2 times n_tot (compact form, docs/physics/cooling.md §2): 4 k T^2 A0 / 2.76
   f.co_prefactor = 4.0 * k_boltzmann * T * T * co_einstein_a0 / co_energy_e0_in_k;
   f.co_critical_density = co_critical_density_1000k * std::pow(T3, options.co_ncr_exponent);
   f.w_rot = lte_rotational(T3, options.h2_lte_exponent);
@@ -125,7 +125,7 @@ CoolingRates assemble_rates(double n_tot, double T, double y, const TemperatureF
   if (!(n_tot > 0.0)) return r;
   const double n_h = y * n_tot;                  // sec. 4: n(H) = y n_tot
   const double n_h2 = 0.5 * (1.0 - y) * n_tot;   // n(H2) = (1-y) n_tot / 2
-  if (options.cosmic_rays) r.heating_cr = options.cr_coefficient * n_h2;  // molecular.md 2.6
+  if (options.cosmic_rays) r.heating_cr = options.cr_coefficient * n_h2;  // docs/physics/cooling.md §7
   if (T > options.T_cutoff) {
     if (options.co) {
       // eqs. 4.2-4.3: x n^2 L(CO) = x n^2 pref / (n [1 + N + 1.5 sqrt N]), N = n_cr/n, written
@@ -135,7 +135,7 @@ CoolingRates assemble_rates(double n_tot, double T, double y, const TemperatureF
              (n_tot + ncr + 1.5 * std::sqrt(n_tot * ncr));
     }
     if (T >= options.T_cutoff_h2) {
-      // eq. 4.1 second and third terms with eq. 4.4 per channel (molecular.md 2.2)
+      // eq. 4.1 second and third terms with eq. 4.4 per channel (docs/physics/cooling.md §3)
       if (options.h2_h2)
         r.h2_h2 = n_h2 * (harmonic(f.w_rot, n_h2 * f.l0_rot_h2) + harmonic(f.w_vib, n_h2 * f.l0_vib_h2));
       if (options.h2_h)

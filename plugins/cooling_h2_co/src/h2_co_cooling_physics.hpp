@@ -1,5 +1,5 @@
 // Optically thin H2 + CO cooling of Monaghan & Lattanzio (1991) sec. 4, built on Hollenbach &
-// McKee (1979, "HM79") as restated in molecular.md sec. 2. Everything in cgs.
+// McKee (1979, "HM79") as restated in docs/physics/cooling.md. Everything in cgs.
 //
 // Lambda [erg cm^-3 s^-1] = Lambda_CO + n(H2)^2 L(H2) + n(H) n(H2) L(H)   (eq. 4.1)
 // with n_tot = n(H) + 2 n(H2), n(H) = y n_tot, n(H2) = (1 - y) n_tot / 2.
@@ -18,10 +18,10 @@ struct CoolingOptions {
   bool co = true;                // CO rotational cooling (eqs. 4.2-4.3)
   bool h2_h = true;              // H2 cooling by collisions with H (eq. 4.4)
   bool h2_h2 = true;             // H2 cooling by collisions with H2
-  bool cosmic_rays = false;      // cosmic-ray heating, molecular.md 2.6 (default off)
+  bool cosmic_rays = false;      // cosmic-ray heating, docs/physics/cooling.md §7 (default off)
   double cr_coefficient = 6.4e-28;  // erg s^-1 per H2 molecule (Goldsmith & Langer 1978)
   double T_cutoff = 5.0;         // K: Lambda = 0 for T <= T_cutoff (ML91 sec. 4, 5)
-  double T_cutoff_h2 = 50.0;     // K: H2 terms = 0 for T < T_cutoff_h2 (molecular.md 2)
+  double T_cutoff_h2 = 50.0;     // K: H2 terms = 0 for T < T_cutoff_h2 (docs/physics/cooling.md §1)
 };
 
 // Breakdown of the net cooling rate [erg cm^-3 s^-1]; total = co + h2_h2 + h2_h - heating_cr.

@@ -1,5 +1,5 @@
 // Implicit update of the thermal energy with cooling, ML91 sec. 5 (eqs. 5.1-5.2), as the
-// algorithm of molecular.md sec. 3. Header-only and free of std::function: the callables are
+// algorithm of docs/physics/implicit_update.md §§1-5. Header-only and free of std::function: the callables are
 // template parameters so they inline into the per-particle loop.
 //
 //   f(T1) = u(T1) - [u(T0) + dt Q] + dt Lambda(n, T1) / rho = 0          (eq. 5.1)
@@ -74,7 +74,7 @@ namespace detail {
 inline constexpr double graduated_steps[] = {1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2};
 }  // namespace detail
 
-// u_of_T(T) -> u [erg/g] at the density chosen for u(T1) (molecular.md 1.7(2));
+// u_of_T(T) -> u [erg/g] at the density chosen for u(T1) (docs/physics/molecular_eos.md §9(2));
 // net_cooling(n, T) -> Lambda - Gamma [erg cm^-3 s^-1].
 template <class UofT, class NetCooling>
 ImplicitEnergyResult solve_temperature(const ImplicitEnergyProblem& p, UofT&& u_of_T,

@@ -9,7 +9,7 @@ namespace cooling_test {
 
 inline const cloudfall::molecular::MolecularGasParams gas{};
 
-// n_tot = rho X / m_H (molecular.md 1.1)
+// n_tot = rho X / m_H (docs/physics/molecular_eos.md §2)
 inline double rho_of_n(double n_tot) {
   return n_tot * cloudfall::molecular::constants::m_hydrogen / gas.X;
 }

@@ -1,4 +1,4 @@
-// Lambda(n, T) of ML91 sec. 4 against molecular.md sec. 2 and the sec. 5 anchors.
+// Lambda(n, T) of ML91 sec. 4 against docs/physics/cooling.md §§1-7 and its §11 anchors.
 // Values quoted to d significant digits are checked to half a unit of the last digit.
 #include <catch2/catch.hpp>
 
@@ -30,7 +30,7 @@ TEST_CASE("molecular.md sec. 5 anchors of Lambda", "[cooling][anchor]") {
   CHECK(rounds_to(lambda(36.21, 70.0), 3.382e-26, 4));
   CHECK(rounds_to(lambda(100.0, 100.0), 1.408e-24, 4));
   CHECK(rounds_to(lambda(1e4, 1000.0), 3.908e-18, 4));
-  // breakdown at the initial state (molecular.md 2.7, 4.2): CO 1.20e-26, H2-H2 2.18e-26, H2-H 0
+  // breakdown at the initial state (docs/physics/cooling.md §11, stability.md §6): CO 1.20e-26, H2-H2 2.18e-26, H2-H 0
   const auto r = rates(36.21, 70.0);
   CHECK(rounds_to(r.co, 1.20e-26, 3));
   CHECK(rounds_to(r.h2_h2, 2.18e-26, 3));
@@ -115,12 +115,12 @@ TEST_CASE("switches remove exactly their term", "[cooling][options]") {
 }
 
 TEST_CASE("N_rat and the sec. 7 cooling-time estimate at the standard cloud", "[cooling][sec7]") {
-  const double rho = 8.077e-23, T = 70.0;  // M = 1e4 Msun, R = 12.6 pc (molecular.md 4.2)
+  const double rho = 8.077e-23, T = 70.0;  // M = 1e4 Msun, R = 12.6 pc (docs/physics/stability.md §6)
   const double m_H = cloudfall::molecular::constants::m_hydrogen;
   const double n_pure_h = rho / m_H;        // ML91 sec. 7: "pure hydrogen", 48.28
   const double n_tot = rho * 0.75 / m_H;    // 36.21
   const CoolingOptions o;
-  // molecular.md 4.2 (3 digits): 1.81e4 with rho/m_H, 2.41e4 with rho X/m_H, 9.3e3 for T3^0.75
+  // docs/physics/stability.md §6 (3 digits): 1.81e4 with rho/m_H, 2.41e4 with rho X/m_H, 9.3e3 for T3^0.75
   CHECK(rounds_to(co_density_ratio(n_pure_h, T, o), 1.81e4, 3));
   CHECK(rounds_to(co_density_ratio(n_tot, T, o), 2.41e4, 3));
   CoolingOptions o75;

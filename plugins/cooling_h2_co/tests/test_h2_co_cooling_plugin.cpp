@@ -74,7 +74,7 @@ TEST_CASE("h2_co: energy_update reproduces the implicit-step anchor (70 K, 1e5 y
   cooling.energy_update(c.s, dt);
   const Particles& p = c.s.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    REQUIRE(p.T[i] == Approx(62.80).margin(0.005));  // molecular.md sec. 5
+    REQUIRE(p.T[i] == Approx(62.80).margin(0.005));  // docs/physics/implicit_update.md §10
     REQUIRE(p.u[i] == Approx(c.eos.u_of_T(p.T[i], p.rho[i])).epsilon(1e-13));
   }
   CHECK(c.s.metric(plugins::H2CoCooling::metric_evals_mean) <= 8.0);
@@ -171,7 +171,7 @@ TEST_CASE("h2_co: dt_limit is off by default and a fraction of t_cool when asked
   CHECK(std::isinf(off.dt_limit(c.s)));
   const plugins::H2CoCooling on(
       resolve_params(plugins::H2CoCooling::describe(), {{"dt_cooling_factor", 0.5}}), context());
-  // t_cool(70 K) = 4.65e5 yr at the standard cloud (molecular.md 4.2: 4.6e5)
+  // t_cool(70 K) = 4.65e5 yr at the standard cloud (docs/physics/stability.md §6: 4.6e5)
   CHECK(on.dt_limit(c.s) * c.s.units.time_s / constants::year == Approx(0.5 * 4.6475e5).epsilon(1e-3));
   // the Cooling role's cooling_time(T, rho, u): the same rho u / |Lambda - Gamma|, code units
   const Particles& p = c.s.particles;
@@ -187,7 +187,7 @@ TEST_CASE("h2_co: tabulate gives Lambda(n_tot, T) in cgs", "[cooling][plugin]") 
   // The issue's columns, in this order.
   REQUIRE(t.columns == std::vector<std::string>{"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2",
                                                 "lambda_h2_h", "heating_cr", "t_cool", "y"});
-  CHECK(t.rows[0][2] == Approx(3.382e-26).epsilon(2e-4));  // molecular.md sec. 5
+  CHECK(t.rows[0][2] == Approx(3.382e-26).epsilon(2e-4));  // docs/physics/cooling.md §11
   CHECK(t.rows[3][2] == Approx(1.408e-24).epsilon(2e-4));
-  CHECK(t.rows[0][7] == Approx(4.6e5).margin(0.05e5));  // t_cool at the initial state: molecular.md 4.2 quotes 4.6e5 yr
+  CHECK(t.rows[0][7] == Approx(4.6e5).margin(0.05e5));  // t_cool at the initial state: docs/physics/stability.md §6 quotes 4.6e5 yr
 }

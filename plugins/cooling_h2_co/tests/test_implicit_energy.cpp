@@ -1,4 +1,4 @@
-// The implicit energy solve of ML91 sec. 5 (eqs. 5.1-5.2; molecular.md sec. 3).
+// The implicit energy solve of ML91 sec. 5 (eqs. 5.1-5.2; docs/physics/implicit_update.md).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -64,7 +64,7 @@ ImplicitEnergyOptions paper() {
 TEST_CASE("molecular.md sec. 5 anchor: 70 K, n = 36.21, Q = 0, dt = 1e5 yr -> 62.80 K",
           "[implicit][anchor]") {
   const Parcel p = parcel(36.21);
-  // molecular.md sec. 3 (the paper's algorithm): reference implementation 62.804 K in 7
+  // docs/physics/implicit_update.md §10 (the paper's algorithm): reference implementation 62.804 K in 7
   // evaluations, exact root 62.807 K; the step-relative rule (the default) must agree
   const auto r = step(p, 70.0, 1e5 * year, 0.0, paper());
   const auto r_default = step(p, 70.0, 1e5 * year, 0.0);
@@ -110,7 +110,7 @@ struct StressSummary {
   double mean_evaluations = 0.0, worst_error_over_allowed = 0.0, worst_relative_error = 0.0;
 };
 
-// n in [1, 1e5], T0 in [5.5, 3000] K, dt in [1e2, 1e8] yr, Q = 0 (molecular.md sec. 3 ranges).
+// n in [1, 1e5], T0 in [5.5, 3000] K, dt in [1e2, 1e8] yr, Q = 0 (docs/physics/implicit_update.md §10 ranges).
 // `allowed(T0, T_star)` is the error bound asserted for each solve (negative: none).
 template <class Allowed>
 StressSummary stress(const ImplicitEnergyOptions& o, Allowed&& allowed) {
@@ -206,7 +206,7 @@ TEST_CASE("target <= 0 returns the floor, finite, without iterating", "[implicit
 
 TEST_CASE("a root on the 50 K discontinuity ends at the jump", "[implicit]") {
   // Choose the step so that f jumps across zero at 50 K: the Delta-T test of eq. 5.2 ends the
-  // iteration at the jump (molecular.md sec. 3 notes).
+  // iteration at the jump (docs/physics/implicit_update.md §5).
   const Parcel p = parcel(36.21);
   const double dt = 1e5 * year;
   const double below = residual(p, 70.0, dt, 0.0, 50.0 * (1 - 1e-12));

@@ -21,7 +21,7 @@ namespace {
 
 constexpr double rho = 8.077e-23;             // g/cm^3, M = 1e4 Msun in R = 12.6 pc
 const double n_tot = cooling_test::rho_of_n(1.0) > 0 ? rho / cooling_test::rho_of_n(1.0) : 0;
-const double tau = 6.67e6 * constants::year;  // code time unit (R^3/GM)^1/2 (molecular.md 4.2)
+const double tau = 6.67e6 * constants::year;  // code time unit (R^3/GM)^1/2 (docs/physics/initial_conditions.md §1)
 constexpr std::array<double, 3> sample_times = {0.1, 0.3, 0.5};  // in tau
 constexpr double T_start = 70.0;
 
@@ -321,7 +321,7 @@ TEST_CASE("TR-BDF2, huge steps (1e3 t_cool, max_substeps binding): no undershoot
 }
 
 TEST_CASE("TR-BDF2 with cosmic-ray heating: the equilibrium is reached and held", "[implicit][parcel]") {
-  // Lambda - Gamma(n, T) = 0 at T_eq (~55 K at the standard cloud, molecular.md 2.6). From 70 K
+  // Lambda - Gamma(n, T) = 0 at T_eq (~55 K at the standard cloud, docs/physics/cooling.md §7). From 70 K
   // (cooling) and from 20 K (heating), with large (10 t_cool) and small steps, T approaches T_eq
   // monotonically, never crosses it, and stays there (1e-3 relative: the stop test's resolution).
   CoolingOptions o;

@@ -1,4 +1,4 @@
-// The stability estimates of ML91 sec. 7 (physics.md sec. 6; molecular.md sec. 4.1) for a cloud of
+// The stability estimates of ML91 sec. 7 (docs/physics/stability.md §§1-5) for a cloud of
 // mass M and radius R in code units (G = M = R = 1 when M and R are the code units).
 #pragma once
 

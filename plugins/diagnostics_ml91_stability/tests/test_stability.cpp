@@ -1,4 +1,4 @@
-// The ML91 sec. 7 numbers for the standard cloud (physics.md sec. 6; molecular.md sec. 4.2).
+// The ML91 sec. 7 numbers for the standard cloud (docs/physics/stability.md §6).
 #include <catch2/catch.hpp>
 
 #include <cloudfall/units.hpp>
@@ -16,7 +16,7 @@ TEST_CASE("the standard cloud's stability parameters are the paper's", "[ml91]")
   c.omega = 2.2 * constants::km / u.velocity_cm_s;  // v_e / R with R = 1
   c.zeta_per_kelvin_per_mu = u.zeta_per_kelvin(1.0);
   const auto s = ml91::stability(c, 1.4);
-  // molecular.md 4.2 computed values to their printed digits (half a unit of the last digit).
+  // docs/physics/stability.md §6 computed values to their printed digits (half a unit of the last digit).
   CHECK(s.zeta == Approx(0.0726).margin(0.00005));
   CHECK(s.alpha == Approx(0.3025).margin(0.00005));
   CHECK(s.beta == Approx(0.4725).margin(0.0005));   // 0.4725 is from the same constants

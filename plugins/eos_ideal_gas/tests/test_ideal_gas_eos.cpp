@@ -44,7 +44,7 @@ TEST_CASE("ideal_gas: u from T where u is not given and u_of_T inverts T_of_u", 
   p.u[0] = std::numeric_limits<double>::quiet_NaN();
   IdealGasEos eos(5.0 / 3.0, 2.33, s.units);
   eos.initialise(s);
-  // u = zeta T / (gamma - 1) = 1.5 zeta T for gamma = 5/3; zeta(70 K) = 0.0726 (physics.md sec. 6, 3 figures).
+  // u = zeta T / (gamma - 1) = 1.5 zeta T for gamma = 5/3; zeta(70 K) = 0.0726 (docs/physics/stability.md §6, 3 figures).
   CHECK(p.u[0] == Approx(1.5 * 0.0726).epsilon(1e-3));
   CHECK(p.T[0] == 70.0);
   eos.update(s);

@@ -44,7 +44,7 @@ TEST_CASE("isothermal: sound speed and pressure in code units (ML91 eq. 9.2)", "
   }
   CHECK(p.T[0] == 70.0);  // each particle keeps its own initial temperature
   CHECK(p.T[1] == 10.0);
-  // physics.md sec. 6: zeta = T R R0 / (G M mu) = 0.0726 for the standard cloud at 70 K, mu = 2.33;
+  // docs/physics/stability.md §6: zeta = T R R0 / (G M mu) = 0.0726 for the standard cloud at 70 K, mu = 2.33;
   // quoted to 3 figures, so 0.1%.
   CHECK(eos.zeta_per_kelvin() * 70.0 == Approx(0.0726).epsilon(1e-3));
   CHECK_FALSE(eos.evolves_energy());

@@ -1,5 +1,5 @@
 // Constants of the molecular EOS (cgs). The physical ones come from the SDK's units.hpp;
-// the H2 model constants are ML91 sec. 3's (molecular.md sec. 0).
+// the H2 model constants are ML91 sec. 3's (docs/physics/molecular_eos.md §1).
 #pragma once
 
 #include <cloudfall/units.hpp>

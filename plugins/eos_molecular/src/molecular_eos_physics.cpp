@@ -9,7 +9,7 @@ namespace {
 
 namespace c = constants;
 
-// exp(-x) is set to zero beyond this (molecular.md 1.2: "y = 0 when 52490/T > ~700").
+// exp(-x) is set to zero beyond this (docs/physics/molecular_eos.md §3: "y = 0 when 52490/T > 700").
 constexpr double exp_underflow_argument = 700.0;
 
 // Weighted level sums over J of w_J = (2J+1) exp(-(e_J - e_ref)/T), e_J = J(J+1) theta_rot,
@@ -38,7 +38,7 @@ double vibrational_energy(double T) {
   return x > exp_underflow_argument ? 0.0 : c::theta_vib / std::expm1(x);
 }
 
-// d/dT of vibrational_energy: x^2 e^x/(e^x - 1)^2 (molecular.md 1.3).
+// d/dT of vibrational_energy: x^2 e^x/(e^x - 1)^2 (docs/physics/molecular_eos.md §4).
 double vibrational_heat_capacity(double T) {
   const double x = c::theta_vib / T;
   if (x > exp_underflow_argument) return 0.0;
@@ -86,7 +86,7 @@ RotationalEnergy rotational_energy(double T, OrthoPara mode) {
     // d f_tot/dT = (<e^2> - <e>^2)/T^2.
     return {mixture.mean(), mixture.variance() / T2};
   }
-  // Frozen 3:1 (molecular.md 1.7(1)): f = 0.25 f_p + 0.75 (f_o - 2 theta_rot).
+  // Frozen 3:1 (docs/physics/molecular_eos.md §4): f = 0.25 f_p + 0.75 (f_o - 2 theta_rot).
   return {0.25 * para.mean() + 0.75 * ortho.mean(),
           (0.25 * para.variance() + 0.75 * ortho.variance()) / T2};
 }
@@ -115,7 +115,7 @@ double energy_h2_dT(double T, OrthoPara mode) {
 
 double internal_energy_from_parts(double T, double y, double e_h2, const MolecularGasParams& gas) {
   // eq. 3.1. The H2 translational energy is the 3/2 kT inside E(H2); the first bracket covers
-  // only H atoms (3/2 X y) and He (3/8 Y), so nothing is counted twice (molecular.md 1.4).
+  // only H atoms (3/2 X y) and He (3/8 Y), so nothing is counted twice (docs/physics/molecular_eos.md §5).
   const double R0 = c::gas_constant;
   return R0 * T * (1.5 * gas.X * y + 0.375 * gas.Y) +
          0.5 * gas.X * y * c::dissociation_energy / c::m_hydrogen +

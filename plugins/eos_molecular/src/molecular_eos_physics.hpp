@@ -1,11 +1,11 @@
 // Thermodynamics of a H / H2 / He gas, Monaghan & Lattanzio (1991, ApJ 375, 177) sec. 3.
-// Everything in cgs; temperatures in K. Equation numbers are ML91's; "molecular.md x.y" is
-// the project's reference (docs/molecular.md).
+// Everything in cgs; temperatures in K. Equation numbers are ML91's; "molecular_eos.md §N" is
+// the project's reference (docs/physics/molecular_eos.md).
 #pragma once
 
 namespace cloudfall::molecular {
 
-// molecular.md 1.7(1): the paper's EOS uses equilibrium ortho/para (eq. 3.9); the common
+// molecular_eos.md §9(1): the paper's EOS uses equilibrium ortho/para (eq. 3.9); the common
 // alternative is a frozen 3:1 ortho:para mixture.
 enum class OrthoPara { equilibrium, frozen_3to1 };
 
@@ -22,7 +22,7 @@ struct RotationalEnergy {
   double df_dT = 0.0;
 };
 
-inline constexpr int rotational_j_max = 40;  // molecular.md 1.3: ample up to 1e4 K
+inline constexpr int rotational_j_max = 40;  // molecular_eos.md §4: ample up to 1e4 K
 
 // eq. 3.4, solved as y = 2/(1 + sqrt(1 + 4/K)); 0 where exp(-52490/T) would underflow.
 double dissociation_fraction(double T, double rho, const MolecularGasParams& gas);
@@ -33,7 +33,7 @@ double dissociation_fraction_drho(double y, double rho);
 // eqs. 3.6-3.9 with the ortho/para treatment of gas.ortho_para.
 RotationalEnergy rotational_energy(double T, OrthoPara mode);
 double f_tot(double T, OrthoPara mode = OrthoPara::equilibrium);
-// Equilibrium ortho fraction 3 z_o / (z_p + 3 z_o) (molecular.md 1.3 sanity value 0.439 at 70 K).
+// Equilibrium ortho fraction 3 z_o / (z_p + 3 z_o) (molecular_eos.md §4 sanity value 0.439 at 70 K).
 double ortho_fraction_equilibrium(double T);
 
 // eq. 3.10: energy of one H2 molecule [erg], and dE/dT [erg/K].
@@ -53,13 +53,13 @@ double du_dT(double T, double rho, const MolecularGasParams& gas);
 double mean_molecular_weight(double y, const MolecularGasParams& gas);
 // eq. 3.11: P = rho R0 T / mu [erg/cm^3].
 double pressure(double T, double rho, const MolecularGasParams& gas);
-// gamma_u = 1 + P/(rho u), so that P = (gamma_u - 1) rho u (molecular.md 1.6).
+// gamma_u = 1 + P/(rho u), so that P = (gamma_u - 1) rho u (molecular_eos.md §7).
 double gamma_u(double T, double rho, const MolecularGasParams& gas);
 
 // Adiabatic index of the equilibrium gas, Gamma_1 = (d ln P / d ln rho) at constant entropy
 // (du = P/rho^2 drho), from the analytic partial derivatives of eqs. 3.1, 3.4, 3.11:
 //   Gamma_1 = (rho/P) [P_rho - P_T u_rho/u_T + (P/rho^2) P_T/u_T].
-// It equals gamma_cv of molecular.md 1.6 when y = 0 and 5/3 for cold or atomic gas.
+// It equals gamma_cv of molecular_eos.md §7 when y = 0 and 5/3 for cold or atomic gas.
 // c_s^2 = Gamma_1 P / rho.
 struct ThermoDerivatives {
   double u_T = 0.0;    // (du/dT)_rho

@@ -31,7 +31,7 @@ MolecularTable::MolecularTable(const MolecularGasParams& gas, const MolecularTab
   std::vector<double> values(intervals + 1), slopes(intervals + 1);
   for (std::size_t i = 0; i <= intervals; ++i) {
     const double T = std::exp(x0 + h * static_cast<double>(i));
-    // E/k - 3/2 T and its ln T slope T d/dT (exact: molecular.md 1.3 analytic heat capacities)
+    // E/k - 3/2 T and its ln T slope T d/dT (exact: docs/physics/molecular_eos.md §4 analytic heat capacities)
     values[i] = molecular::energy_h2(T, gas_.ortho_para) / c::k_boltzmann - 1.5 * T;
     slopes[i] = T * (molecular::energy_h2_dT(T, gas_.ortho_para) / c::k_boltzmann - 1.5);
   }

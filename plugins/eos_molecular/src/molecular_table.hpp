@@ -1,8 +1,8 @@
-// Start-up tables for the molecular EOS (ML91 sec. 3; molecular.md 1.4 "Tables").
+// Start-up tables for the molecular EOS (ML91 sec. 3; docs/physics/molecular_eos.md §8).
 //
 // Design: the density enters eq. 3.1 only through y(T, rho), a closed form (eq. 3.4: one exp and
 // one sqrt), while the costly part is E(H2)(T) (eqs. 3.6-3.10: ~40 exponentials). So, as
-// molecular.md 1.4 suggests, only the T-dependent H2 level energy is tabulated -- on a uniform
+// docs/physics/molecular_eos.md §8 describes, only the T-dependent H2 level energy is tabulated -- on a uniform
 // ln T grid, as a monotone (Fritsch-Carlson limited) cubic Hermite with exact node slopes -- and
 // u(T, rho) = R0 T (3/2 X y + 3/8 Y) + X y D0/(2 m_H) + X (1-y) E(H2)/(2 m_H) is assembled from it.
 // This is exact in rho (no interpolation across the steep dissociation front) and, with the

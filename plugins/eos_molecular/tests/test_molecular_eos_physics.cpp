@@ -1,4 +1,4 @@
-// Tests of the ML91 sec. 3 thermodynamics against molecular.md (1.2-1.6 and the sec. 5 anchors).
+// Tests of the ML91 sec. 3 thermodynamics against docs/physics/molecular_eos.md (§§3-7 and the §10 anchors).
 // Tolerances: an anchor quoted to d significant digits is checked to half a unit of its last
 // digit (plus 1e-12 for round-off), so each fails if the printed value does not round to ours.
 #include <catch2/catch.hpp>
@@ -16,10 +16,10 @@ namespace {
 
 const MolecularGasParams gas{};
 
-// n_tot = rho X / m_H  ->  rho (molecular.md 1.1)
+// n_tot = rho X / m_H  ->  rho (docs/physics/molecular_eos.md §2)
 double rho_of_n(double n_tot) { return n_tot * c::m_hydrogen / gas.X; }
 
-// gamma_cv = 1 + (R0/mu)/(du/dT)_rho at fixed mu (molecular.md 1.6)
+// gamma_cv = 1 + (R0/mu)/(du/dT)_rho at fixed mu (docs/physics/molecular_eos.md §7)
 double gamma_cv(double T, double rho) {
   const double mu = mean_molecular_weight(dissociation_fraction(T, rho, gas), gas);
   return 1.0 + c::gas_constant / mu / du_dT(T, rho, gas);
@@ -123,7 +123,7 @@ TEST_CASE("y -> 1 above a few thousand K at the paper's densities", "[eos]") {
     }
     CHECK(dissociation_fraction(300.0, rho, gas) < 1e-20);
   }
-  // molecular.md 1.2: y = 1/2 at T_half = 52490 / ln(4.22/(rho X)) (921 K at 1e-24 ... 1361 K at 1e-16)
+  // docs/physics/molecular_eos.md §3: y = 1/2 at T_half = 52490 / ln(4.22/(rho X)) (921 K at 1e-24 ... 1361 K at 1e-16)
   for (double rho : {1e-24, 1e-22, 1e-18, 1e-16}) {
     const double T_half = c::saha_temperature / std::log(2.0 * c::saha_density / (rho * gas.X));
     CHECK(dissociation_fraction(T_half, rho, gas) == Approx(0.5).epsilon(1e-12));
@@ -135,7 +135,7 @@ TEST_CASE("y -> 1 above a few thousand K at the paper's densities", "[eos]") {
 }
 
 TEST_CASE("u increases monotonically in T at fixed rho", "[eos]") {
-  // molecular.md 1.4: checked from 1 K to 2e4 K for rho in 1e-24 ... 1e-14
+  // docs/physics/molecular_eos.md §5: checked from 1 K to 2e4 K for rho in 1e-24 ... 1e-14
   for (double lr = -25.0; lr <= -14.0; lr += 0.5) {
     const double rho = std::pow(10.0, lr);
     double previous = 0.0;

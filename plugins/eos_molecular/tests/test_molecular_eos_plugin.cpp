@@ -61,7 +61,7 @@ TEST_CASE("molecular EOS: initialise and update at the standard cloud", "[eos][p
   const molecular::MolecularGasParams gas;
   const double* y = p.field(plugins::MolecularEos::dissociation_field);
   const double* mu = p.field(plugins::MolecularEos::mu_field);
-  // molecular.md sec. 5: u(70 K) = 6.1378e9 erg/g
+  // docs/physics/molecular_eos.md §10: u(70 K) = 6.1378e9 erg/g
   CHECK(p.u[0] * U.specific_energy_erg_g == Approx(6.1378e9).epsilon(1e-5));
   for (std::size_t i = 0; i < 4; ++i) {
     INFO("particle " << i);
@@ -76,7 +76,7 @@ TEST_CASE("molecular EOS: initialise and update at the standard cloud", "[eos][p
     // the role's u_of_T / T_of_u pair in code units
     CHECK(eos.T_of_u(eos.u_of_T(T[i], p.rho[i]), p.rho[i]) == Approx(T[i]).epsilon(1e-9));
   }
-  CHECK(y[2] == Approx(0.359).margin(5e-4));  // molecular.md sec. 5
+  CHECK(y[2] == Approx(0.359).margin(5e-4));  // docs/physics/molecular_eos.md §10
   CHECK(mu[0] == Approx(2.2857).margin(5e-5));
   CHECK(s.metric(plugins::MolecularEos::out_of_range_metric) == 0.0);
 

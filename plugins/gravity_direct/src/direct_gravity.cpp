@@ -72,7 +72,7 @@ void DirectGravity::accelerations(State& s) {
   in.n = n;
   in.mode = mode_;
   in.eps_fixed = softening_;
-  in.G = 1.0;  // code units (physics.md §1)
+  in.G = 1.0;  // code units (docs/physics/initial_conditions.md §1)
   const auto t0 = std::chrono::steady_clock::now();
   direct_gravity::direct_sum(in, gx_.data(), gy_.data(), gz_.data(), phi_.data());
   const auto t1 = std::chrono::steady_clock::now();

@@ -1,4 +1,4 @@
-// `direct`: softened direct-summation self-gravity (physics.md §4), G = 1 in code units.
+// `direct`: softened direct-summation self-gravity (docs/physics/gravity.md §2), G = 1 in code units.
 #pragma once
 
 #include <cloudfall/params.hpp>

@@ -1,4 +1,4 @@
-// Direct summation of the softened self-gravity of N particles (physics.md §4), O(N²), OpenMP over i.
+// Direct summation of the softened self-gravity of N particles (docs/physics/gravity.md §2), O(N²), OpenMP over i.
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 // The cubic-spline (M4) softened point-mass potential and force (Price & Monaghan 2007, their eqs. A1-A2;
-// physics.md §4), for a softening length ε with support 2ε (the SPH kernel of physics.md §2 with h = ε).
+// docs/physics/gravity.md §2), for a softening length ε with support 2ε (the SPH kernel of docs/physics/sph.md §1 with h = ε).
 // With q = r/ε, the potential of a unit mass is φ(r) = ψ(q)/ε and the acceleration it causes at separation
 // vector d (pointing from the field point to the mass) is +F(r) d, with F(r) = f(q)/(q ε³) = -φ'(r)/r:
 //

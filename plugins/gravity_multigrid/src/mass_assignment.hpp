@@ -1,5 +1,5 @@
 // Particle ↔ grid transfer with the tensor-product cubic B-spline (the M4 kernel with h = H along each axis,
-// physics.md §4; the "PCS" scheme of Hockney & Eastwood). For s = (x − x0)/H, f = floor(s), t = s − f, the
+// docs/physics/multigrid.md §2; the "PCS" scheme of Hockney & Eastwood). For s = (x − x0)/H, f = floor(s), t = s − f, the
 // four vertices f−1 .. f+2 get
 //
 //   w₀ = (1−t)³/6,  w₁ = (3t³ − 6t² + 4)/6,  w₂ = (−3t³ + 3t² + 3t + 1)/6,  w₃ = t³/6     (A1)

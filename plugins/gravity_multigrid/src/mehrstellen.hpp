@@ -1,5 +1,5 @@
 // The compact fourth-order 19-point "Mehrstellen" discretisation of Poisson's equation (Collatz 1960),
-// physics.md §4:
+// docs/physics/multigrid.md §4:
 //
 //   L_H φ ≡ (1/6H²) [ 2 Σ_faces φ + Σ_edges φ − 24 φ₀ ]  =  4πG [ ½ ρ₀ + (1/12) Σ_faces ρ ]      (M1)
 //

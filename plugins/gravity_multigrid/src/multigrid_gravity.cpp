@@ -409,7 +409,7 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
           f[4 * i + 3] = p[i];
           if (!inner_row || i < 2 || i >= nx - 2) continue;
           const double* q = p + i;
-          // g = −∂φ/∂x by (φ₋₂ − 8φ₋₁ + 8φ₊₁ − φ₊₂)/(12H), fourth order (physics.md §4)
+          // g = −∂φ/∂x by (φ₋₂ − 8φ₋₁ + 8φ₊₁ − φ₊₂)/(12H), fourth order (docs/physics/multigrid.md §5)
           f[4 * i + 0] = -c * (q[-2] - 8.0 * q[-1] + 8.0 * q[1] - q[2]);
           f[4 * i + 1] = -c * (q[-2 * sy] - 8.0 * q[-sy] + 8.0 * q[sy] - q[2 * sy]);
           f[4 * i + 2] = -c * (q[-2 * sz] - 8.0 * q[-sz] + 8.0 * q[sz] - q[2 * sz]);

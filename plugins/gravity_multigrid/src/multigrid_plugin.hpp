@@ -1,5 +1,5 @@
 // `multigrid`: self-gravity by the two-box multigrid scheme of ML91 §6 (multigrid_gravity.hpp), G = 1 in
-// code units. Adds to the accelerations, writes the potential (physics.md §4), and reports its solve
+// code units. Adds to the accelerations, writes the potential (docs/physics/multigrid.md §1, gravity.md §1), and reports its solve
 // statistics as per-step metrics (stats.csv columns gravity.*).
 #pragma once
 

@@ -60,7 +60,7 @@ TEST_CASE("uniform bcc sphere against the analytic field", "[gravity][sphere]") 
   std::vector<double> ef_in, ef_all, ep_in;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
-    // g = −GM r/R³ inside (physics.md §4), φ = −GM(3R² − r²)/(2R³)
+    // g = −GM r/R³ inside (docs/physics/gravity.md §3), φ = −GM(3R² − r²)/(2R³)
     const double e = rel_force_err(f, i, -p.x[i], -p.y[i], -p.z[i]);
     ef_all.push_back(e);
     if (r < 0.8 && r > 0.05) {
@@ -117,7 +117,7 @@ TEST_CASE("quiet Plummer sphere against the analytic field", "[gravity][plummer]
 
 TEST_CASE("Maclaurin disk: radial force is Omega^2 r, snug box beats a cubical one", "[gravity][disk]") {
   const Particles p = quiet_maclaurin(20000, 1.0, 1.0);
-  const double omega2 = 3.0 * M_PI / 4.0;  // physics.md §4
+  const double omega2 = 3.0 * M_PI / 4.0;  // docs/physics/gravity.md §3
   auto radial_errors = [&](const Field& f) {
     std::vector<double> e;
     for (std::size_t i = 0; i < p.size(); ++i) {

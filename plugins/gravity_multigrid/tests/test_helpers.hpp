@@ -29,7 +29,7 @@ struct Field {
   explicit Field(std::size_t n = 0) : ax(n), ay(n), az(n), phi(n) {}
 };
 
-// Body-centred-cubic lattice points within radius R of the origin, about n of them (physics.md §5).
+// Body-centred-cubic lattice points within radius R of the origin, about n of them (docs/physics/initial_conditions.md §2).
 inline Particles bcc_sphere(std::size_t n, double R, double M) {
   Particles p;
   const double a = R * std::cbrt(8.0 * M_PI / (3.0 * static_cast<double>(n)));  // 2 points per a³

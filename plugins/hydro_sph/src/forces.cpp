@@ -5,7 +5,7 @@
 //   Pi_ij = (-alpha mu_ij c_ij + beta mu_ij^2) / rho_ij                                     eq. 2.4
 //   mu_ij = h v_ij . r_ij / (r_ij^2 + eta^2) if v_ij . r_ij < 0, else 0, eta^2 = 0.01 h^2    eq. 2.5
 //   q_i + q_j = g h (c_ij - 4 mu_ij)                                                        eq. 2.10
-// (bars: arithmetic means of i and j). Adaptive mode (grad-h, physics.md sec. 2):
+// (bars: arithmetic means of i and j). Adaptive mode (grad-h, docs/physics/sph.md §7):
 //   dv_i/dt = -sum_j m_j [P_i/(Omega_i rho_i^2) grad W(h_i) + P_j/(Omega_j rho_j^2) grad W(h_j)
 //                         + Pi_ij mean(grad W)],   du_i/dt = P_i/(Omega_i rho_i^2) sum_j m_j v_ij . grad W(h_i)
 //                         + 1/2 sum_j m_j Pi_ij v_ij . mean(grad W) (+ conduction with mean(grad W)),

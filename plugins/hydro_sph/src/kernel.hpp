@@ -1,4 +1,4 @@
-// The cubic-spline kernel of Monaghan & Lattanzio (1985), support 2h (ML91 sec. 2; physics.md sec. 2):
+// The cubic-spline kernel of Monaghan & Lattanzio (1985), support 2h (ML91 sec. 2; docs/physics/sph.md §1):
 //   W(r, h) = sigma_d / h^d * { 1 - 1.5 v^2 + 0.75 v^3   0 <= v < 1
 //                             { 0.25 (2 - v)^3           1 <= v < 2,   v = r/h
 // sigma_3 = 1/pi (the paper's h^3 W = (3/2pi)(2/3 - v^2 + v^3/2)), sigma_2 = 10/(7 pi), sigma_1 = 2/3.
@@ -61,7 +61,7 @@ class CubicSpline {
   double dw_dr(double r, double h) const { return norm(h) / h * df(r / h); }
   // grad_i W_ij = r_ij * gradient_factor(r, h)
   double gradient_factor(double r, double h) const { return norm(h) / (h * h) * df_over_v_flat(r / h); }
-  // dW/dh = -sigma/h^(d+1) (d f(v) + v f'(v)), for the grad-h term Omega (physics.md sec. 2)
+  // dW/dh = -sigma/h^(d+1) (d f(v) + v f'(v)), for the grad-h term Omega (docs/physics/sph.md §7)
   double dw_dh(double r, double h) const {
     const double v = r / h;
     return -norm(h) / h * (dims_ * f(v) + v * df(v));

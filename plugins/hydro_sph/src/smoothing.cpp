@@ -1,4 +1,4 @@
-// Smoothing lengths (physics.md sec. 2 "Smoothing length").
+// Smoothing lengths (docs/physics/sph.md §7).
 //   global:   one h, chosen every step so that the median neighbour count is the target: the
 //             median over particles of the distance d_k to the k-th nearest particle (self
 //             counted) is 2h, so half the particles have at least k neighbours within 2h.

@@ -34,7 +34,7 @@ class Solver {
   // Reads P, cs (from the EOS), adds the hydro acceleration to a, sets dudt. Needs density() first
   // at the same positions.
   void forces(State& s);
-  // Courant-with-viscosity and force criteria (physics.md sec. 2).
+  // Courant-with-viscosity and force criteria (docs/physics/sph.md §8).
   double dt_limit(const State& s) const;
 
   const DensityReport& report() const { return report_; }

@@ -1,4 +1,4 @@
-// The `sph` hydro module: ML91 sec. 2 (physics.md sec. 2), built on the core's CellList.
+// The `sph` hydro module: ML91 sec. 2 (docs/physics/sph.md), built on the core's CellList.
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/hydro.hpp>
 #include <sstream>

@@ -1,4 +1,4 @@
-// Time-step limit (Monaghan 1989; physics.md sec. 2):
+// Time-step limit (Monaghan 1989; docs/physics/sph.md §8):
 //   dt = min_i min( C_cour h_i / (c_i + 1.2 (alpha c_i + beta max_j |mu_ij|)),  C_force (h_i/|a_i|)^(1/2) )
 // max_j |mu_ij| is that of the last forces(); a_i is the total acceleration (hydro and gravity).
 #include <algorithm>

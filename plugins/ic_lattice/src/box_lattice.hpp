@@ -1,4 +1,4 @@
-// Cubic and body-centred-cubic lattices filling a box (physics.md §5, `lattice`).
+// Cubic and body-centred-cubic lattices filling a box (docs/physics/initial_conditions.md §6, `lattice`).
 #pragma once
 
 #include <cloudfall/params.hpp>

@@ -1,4 +1,4 @@
-// `lattice`: a cubic or bcc lattice filling a box, for tests (shock tubes, uniform media; physics.md §5).
+// `lattice`: a cubic or bcc lattice filling a box, for tests (shock tubes, uniform media; docs/physics/initial_conditions.md §6).
 #pragma once
 
 #include <cloudfall/params.hpp>

@@ -59,7 +59,7 @@ std::vector<Vec3> MaclaurinDiskIC::positions(Method method, std::size_t n, std::
       const double phi = 2.0 * constants::pi * q2;
       pts.emplace_back(r * std::cos(phi), r * std::sin(phi), 0.0);
     } else {
-      // eqs. 8.3-8.4 in the intended order (physics.md §5): x = 2q1 − 1, y = 2q2 − 1, accepted if
+      // eqs. 8.3-8.4 in the intended order (docs/physics/initial_conditions.md §4): x = 2q1 − 1, y = 2q2 − 1, accepted if
       // x² + y² <= 1 and q3 <= (1 − x² − y²)^½.
       const double x = 2.0 * ic::uniform_open01(gen) - 1.0;
       const double y = 2.0 * ic::uniform_open01(gen) - 1.0;

@@ -20,7 +20,7 @@ class MaclaurinDiskIC final : public InitialConditions {
 
   // Positions (z = 0) of n particles from `seed`, before the centre-of-mass shift.
   static std::vector<Vec3> positions(Method method, std::size_t n, std::uint64_t seed, double radius);
-  // The equilibrium angular velocity Ω = (3πGM/4R³)^½ with G = 1 (physics.md §4).
+  // The equilibrium angular velocity Ω = (3πGM/4R³)^½ with G = 1 (docs/physics/gravity.md §3).
   static double equilibrium_omega(double mass, double radius);
 
  private:

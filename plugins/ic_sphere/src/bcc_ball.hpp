@@ -1,4 +1,4 @@
-// The body-centred-cubic lattice (cube corners plus cube centres) cut to a ball (ML91 §8; physics.md §5).
+// The body-centred-cubic lattice (cube corners plus cube centres) cut to a ball (ML91 §8; docs/physics/initial_conditions.md §2).
 #pragma once
 
 #include <cloudfall/params.hpp>

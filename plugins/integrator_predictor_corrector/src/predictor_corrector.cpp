@@ -1,5 +1,5 @@
 // The predictor-corrector of ML91 sec. 5 (Anzer, Boerner & Monaghan 1987), as written out in
-// physics.md sec. 3: for position-dependent forces it is drift-kick-drift leapfrog, second order,
+// docs/physics/integration.md §§1-2: for position-dependent forces it is drift-kick-drift leapfrog, second order,
 // time-reversible and exactly momentum-conserving with pairwise forces.
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/integrator.hpp>
@@ -66,7 +66,7 @@ class PredictorCorrector final : public Integrator {
   }
 
   // The midpoint of the step: the positions at which phi was evaluated, with the mean velocity
-  // and energy of the step (physics.md sec. 3, "one consistent state").
+  // and energy of the step (docs/physics/integration.md §4, "one consistent instant").
   DiagnosticView diagnostic_view() const override {
     if (xm_.empty()) return {};
     DiagnosticView v;

@@ -25,7 +25,7 @@ inline void shift_to_centre_of_mass(std::vector<Vec3>& points) {
   for (Vec3& p : points) p -= com;
 }
 
-// v = Omega z x r (physics.md sec. 5).
+// v = Omega z x r (docs/physics/initial_conditions.md §7).
 inline Vec3 solid_body_velocity(const Vec3& r, double omega) { return Vec3(-omega * r.y(), omega * r.x(), 0.0); }
 
 }  // namespace cloudfall::ic

@@ -1,4 +1,4 @@
-// The base of every physics module and the closed set of roles (architecture.md "Roles").
+// The base of every physics module and the closed set of roles (docs/architecture.md "Roles").
 #pragma once
 
 #include <limits>

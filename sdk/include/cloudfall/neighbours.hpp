@@ -1,4 +1,4 @@
-// Neighbour finding, a core service (architecture.md "Roles": neighbour lists are core services).
+// Neighbour finding, a core service (docs/architecture.md "Roles": neighbour lists are core services).
 //
 // A cell-linked list: a uniform grid whose cells are at least `cell_size` wide, the points sorted
 // by cell (x fastest) so that the points of a cell, and of a row of adjacent cells, are

@@ -1,4 +1,4 @@
-// Declared, typed, documented parameters (architecture.md "Parameters").
+// Declared, typed, documented parameters (docs/architecture.md "Parameters").
 // A module's static describe() returns a ParamSpec; the core validates the YAML against it and
 // hands the module a resolved Params with every default filled in.
 #pragma once

@@ -27,7 +27,7 @@ inline Params resolve_params(const ParamSpec& spec,
   return p;
 }
 
-// The code units of ML91's standard cloud: M = 1e4 Msun, R = 12.6 pc (molecular.md 4.2).
+// The code units of ML91's standard cloud: M = 1e4 Msun, R = 12.6 pc (docs/physics/stability.md §6).
 inline UnitSystem cloud_units() { return UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec); }
 
 // A RunContext in those units, for constructing a module in a test.

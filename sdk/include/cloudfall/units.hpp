@@ -1,4 +1,4 @@
-// Physical constants (cgs) and the code unit system G = M = R = 1 (ML91 sec. 9; physics.md sec. 1).
+// Physical constants (cgs) and the code unit system G = M = R = 1 (ML91 sec. 9; docs/physics/initial_conditions.md §1).
 // Every plugin takes its constants from here: no bare 6.674e-8 elsewhere.
 #pragma once
 

@@ -21,7 +21,7 @@ class CLOUDFALL_API Driver {
   virtual bool evolves_energy() const = 0;
 };
 
-// A consistent instant for the energies and momenta of stats.csv (physics.md sec. 3): positions,
+// A consistent instant for the energies and momenta of stats.csv (docs/physics/integration.md §4): positions,
 // velocities and energies that belong with the potential in particles.phi. Null pointers mean the
 // particle arrays themselves.
 struct CLOUDFALL_API DiagnosticView {
