@@ -1,4 +1,4 @@
-// The base of every physics module (architecture.md "Roles"); the roles are in role.hpp.
+// The base of every physics module (docs/architecture.md "Roles"); the roles are in role.hpp.
 #pragma once
 
 #include <limits>
