@@ -77,7 +77,7 @@ ParamSpec H2CoCooling::describe() {
   s.optional<bool>("co", true, "CO rotational cooling (ML91 eqs. 4.2-4.3)");
   s.optional<bool>("h2_h", true, "H2 cooling by collisions with H atoms (ML91 eq. 4.4)");
   s.optional<bool>("h2_h2", true, "H2 cooling by collisions with H2 (HM79; gamma_J^H2 unverified)");
-  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (molecular.md 2.6)");
+  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (docs/physics/cooling.md §7)");
   s.optional<double>("cr_coefficient", 6.4e-28,
                      "cosmic-ray heating per H2 molecule (Goldsmith & Langer 1978), erg/s")
       .min(0.0);

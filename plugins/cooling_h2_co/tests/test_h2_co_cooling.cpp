@@ -26,7 +26,7 @@ const std::vector<double> sample_T = {5, 10, 20, 50, 70, 100, 200, 500, 1000, 30
 
 }  // namespace
 
-TEST_CASE("molecular.md sec. 5 anchors of Lambda", "[cooling][anchor]") {
+TEST_CASE("cooling.md §11 anchors of Lambda", "[cooling][anchor]") {
   CHECK(rounds_to(lambda(36.21, 70.0), 3.382e-26, 4));
   CHECK(rounds_to(lambda(100.0, 100.0), 1.408e-24, 4));
   CHECK(rounds_to(lambda(1e4, 1000.0), 3.908e-18, 4));
@@ -39,7 +39,7 @@ TEST_CASE("molecular.md sec. 5 anchors of Lambda", "[cooling][anchor]") {
   CHECK(r.total == r.co + r.h2_h2 + r.h2_h);
 }
 
-TEST_CASE("molecular.md 2.7 sample table of Lambda (all 50 entries)", "[cooling]") {
+TEST_CASE("cooling.md §9 sample table of Lambda (all 50 entries)", "[cooling]") {
   const std::vector<std::vector<double>> table = {
       {0, 4.99e-31, 1.41e-30, 7.42e-30, 4.62e-29, 4.04e-28, 8.74e-27, 9.83e-26, 4.43e-27, 2.60e-27},
       {0, 4.96e-29, 1.40e-28, 6.98e-28, 3.74e-27, 3.41e-26, 8.08e-25, 9.58e-24, 3.75e-24, 2.59e-25},
@@ -55,7 +55,7 @@ TEST_CASE("molecular.md 2.7 sample table of Lambda (all 50 entries)", "[cooling]
     }
 }
 
-TEST_CASE("molecular.md 2.7 cooling times rho u / Lambda (all 45 finite entries)", "[cooling]") {
+TEST_CASE("cooling.md §9 cooling times rho u / Lambda (all 45 finite entries)", "[cooling]") {
   const std::vector<std::vector<double>> t_cool_yr = {
       {7.68e7, 5.47e7, 3.73e7, 9.39e6, 1.55e6, 1.34e5, 3.00e4, 2.61e7, 5.20e7},
       {7.72e6, 5.50e6, 3.97e6, 1.16e6, 1.83e5, 1.45e4, 3.07e3, 2.41e5, 5.21e6},
@@ -72,7 +72,7 @@ TEST_CASE("molecular.md 2.7 cooling times rho u / Lambda (all 45 finite entries)
     }
 }
 
-TEST_CASE("molecular.md 2.8: sensitivity to the ambiguity switches", "[cooling][options]") {
+TEST_CASE("cooling.md §10: sensitivity to the ambiguity switches", "[cooling][options]") {
   struct Row { double n, T, co_075, lte_2, de31_11, no_cut; };
   const std::vector<Row> rows = {{36.2, 70, 1.333, 1.176, 0.995, 1.000},
                                  {100, 100, 1.085, 1.182, 0.985, 1.000},
@@ -184,7 +184,7 @@ TEST_CASE("Lambda increases with T over 10-500 K at fixed n", "[cooling]") {
   }
 }
 
-TEST_CASE("cosmic-ray heating (molecular.md 2.6)", "[cooling][options]") {
+TEST_CASE("cosmic-ray heating (cooling.md §7)", "[cooling][options]") {
   CoolingOptions o;
   o.cosmic_rays = true;
   const auto r = rates(36.2, 70.0, o);

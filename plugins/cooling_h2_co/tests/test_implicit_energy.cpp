@@ -61,7 +61,7 @@ ImplicitEnergyOptions paper() {
 
 }  // namespace
 
-TEST_CASE("molecular.md sec. 5 anchor: 70 K, n = 36.21, Q = 0, dt = 1e5 yr -> 62.80 K",
+TEST_CASE("implicit_update.md §10 anchor: 70 K, n = 36.21, Q = 0, dt = 1e5 yr -> 62.80 K",
           "[implicit][anchor]") {
   const Parcel p = parcel(36.21);
   // docs/physics/implicit_update.md §10 (the paper's algorithm): reference implementation 62.804 K in 7

@@ -40,7 +40,7 @@ ParamSpec MolecularEos::describe() {
   s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y (ML91 sec. 3); CO carries no heat")
       .range(0.0, 1.0);
   s.optional<std::string>("ortho_para", "equilibrium",
-                          "H2 ortho/para: equilibrium (ML91 eq. 3.9) or frozen_3to1 (molecular.md 1.7(1))")
+                          "H2 ortho/para: equilibrium (ML91 eq. 3.9) or frozen_3to1 (docs/physics/molecular_eos.md §4)")
       .choices({"equilibrium", "frozen_3to1"});
   s.optional<double>("table_T_min", 1.0, "lowest temperature of the table; T(u) is clamped (and counted) below it")
       .unit("K")

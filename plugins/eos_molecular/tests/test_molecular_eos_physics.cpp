@@ -39,7 +39,7 @@ bool rounds_to_decimals(double value, double quoted, int decimals) {
 
 }  // namespace
 
-TEST_CASE("molecular.md sec. 5 anchors of the EOS", "[eos][anchor]") {
+TEST_CASE("molecular_eos.md §10 anchors of the EOS", "[eos][anchor]") {
   const double rho = 1e-22;  // y = 0 below ~500 K at any cloud density
   CHECK(rounds_to(u_of_T(70.0, rho, gas), 6.1378e9, 5));
   CHECK(rounds_to(gamma_u(70.0, rho, gas), 1.4116, 5));
@@ -49,7 +49,7 @@ TEST_CASE("molecular.md sec. 5 anchors of the EOS", "[eos][anchor]") {
   CHECK(rounds_to(dissociation_fraction(1000.0, rho_of_n(100.0), gas), 0.359, 3));
 }
 
-TEST_CASE("molecular.md 1.6 table: u, mu, gamma_u, gamma_cv, f_tot, ortho fraction", "[eos]") {
+TEST_CASE("molecular_eos.md §7 table: u, mu, gamma_u, gamma_cv, f_tot, ortho fraction", "[eos]") {
   struct Row { double T, n, u, mu, g_u, g_cv, f, ortho; };
   // f_tot printed as 2e-12 and 6e-5 (1 digit) at 5 and 10 K; the 1000/3000 K rows at n_tot=100
   const std::vector<Row> rows = {
@@ -77,7 +77,7 @@ TEST_CASE("molecular.md 1.6 table: u, mu, gamma_u, gamma_cv, f_tot, ortho fracti
   }
 }
 
-TEST_CASE("molecular.md 2.7: mu and gamma_u at 1000 K for n_tot = 1 ... 1e4", "[eos]") {
+TEST_CASE("molecular_eos.md §7: mu and gamma_u at 1000 K for n_tot = 1 ... 1e4", "[eos]") {
   const std::vector<std::vector<double>> rows = {
       {1, 1.257, 1.040}, {10, 1.403, 1.046}, {100, 1.747, 1.071}, {1e3, 2.053, 1.134}, {1e4, 2.203, 1.240}};
   // This list is given to 3 decimals but not always rounded (mu = 1.40354 at n = 10 is printed
@@ -183,7 +183,7 @@ TEST_CASE("analytic heat capacities agree with finite differences", "[eos]") {
   }
 }
 
-TEST_CASE("frozen 3:1 ortho/para switch (molecular.md 1.7(1))", "[eos]") {
+TEST_CASE("frozen 3:1 ortho/para switch (molecular_eos.md §4)", "[eos]") {
   MolecularGasParams frozen = gas;
   frozen.ortho_para = OrthoPara::frozen_3to1;
   // both start from zero energy and agree with each other where rotation is frozen out
