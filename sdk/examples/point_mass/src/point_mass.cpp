@@ -1,6 +1,7 @@
 // Example plugin: the gravity of a fixed point mass (Plummer-softened) at a given position.
-// It shows everything a plugin needs: a role class, declared parameters, OpenMP over the
-// particle arrays, a time-step limit, a metric in stats.csv, and the registration macro.
+// It shows everything a plugin needs: a role class, declared parameters (one defaulting to another
+// module's value), OpenMP over the particle arrays, a registered per-particle field reached through
+// its handle, a time-step limit, a metric in stats.csv, and the registration macro.
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/gravity.hpp>
 
@@ -17,7 +18,10 @@ class PointMass final : public cloudfall::Gravity {
     s.optional<double>("mass", 1.0, "the point's mass (code units)").min(0.0);
     s.optional<double>("softening", 0.05, "Plummer softening length (code units)").min_exclusive(0.0);
     s.optional<cloudfall::Vec3>("position", cloudfall::Vec3(0, 0, 0), "where the mass sits (code units)");
-    s.optional<double>("dt_factor", 0.1, "time step = dt_factor * (softening / max |a|)^(1/2)").min_exclusive(0.0);
+    // Defaults to the hydro module's force_factor when the run has one (the same kind of criterion).
+    s.optional<double>("dt_factor", 0.1, "time step = dt_factor * (softening / max |a|)^(1/2)")
+        .min_exclusive(0.0)
+        .fallback("hydro.force_factor");
     return s;
   }
 
@@ -27,12 +31,19 @@ class PointMass final : public cloudfall::Gravity {
         centre_(p.get<cloudfall::Vec3>("position")),
         factor_(p.get<double>("dt_factor")) {}
 
+  // A field of its own, written to snapshots as /PartType0/PointMassPotential; keep the handle.
+  void declare_fields(cloudfall::Particles& p) override {
+    potential_field_ = p.declare({"PointMassPotential", 1, "code_specific_energy",
+                                  "the point mass's part of the potential", true});
+  }
+
   void setup(cloudfall::State& s) override { a_max_metric_ = s.declare_metric("point_mass.a_max", "largest |a| it exerts"); }
 
   // Adds to the acceleration and writes the potential (code units, G = 1).
   void accelerations(cloudfall::State& s) override {
     cloudfall::Particles& p = s.particles;
     const long n = static_cast<long>(p.size());
+    double* own_phi = p.data(potential_field_);
     double amax = 0;
 #pragma omp parallel for reduction(max : amax)
     for (long i = 0; i < n; ++i) {
@@ -43,7 +54,8 @@ class PointMass final : public cloudfall::Gravity {
       p.ax[i] -= f * dx;
       p.ay[i] -= f * dy;
       p.az[i] -= f * dz;
-      p.phi[i] += -mass_ * inv_r;
+      own_phi[i] = -mass_ * inv_r;
+      p.phi[i] += own_phi[i];
       amax = std::max(amax, f * std::sqrt(r2 - eps2_));
     }
     a_max_ = amax;
@@ -57,6 +69,7 @@ class PointMass final : public cloudfall::Gravity {
 
  private:
   cloudfall::MetricHandle a_max_metric_;
+  cloudfall::FieldHandle potential_field_;
   double mass_, eps2_;
   cloudfall::Vec3 centre_;
   double factor_;
