@@ -16,3 +16,8 @@ cloudfall_add_plugin(cf_gravity_unprefixed SOURCES src/unprefixed.cpp
   OUTPUT_DIRECTORY ${CLOUDFALL_NAMING_FIXTURE_DIR} NO_INSTALL)
 set_target_properties(cf_gravity_unprefixed PROPERTIES OUTPUT_NAME gravity_unprefixed)  # libgravity_unprefixed.so
 add_dependencies(cloudfall_fixtures cf_hydro_wrong_prefix cf_gravity_no_macro cf_gravity_unprefixed)
+
+# A plugin of a role the core does not know (tests/unit/test_role_registry.cpp registers it).
+cloudfall_add_plugin(cf_tracer_counter SOURCES src/tracer_counter.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+target_include_directories(cf_tracer_counter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_dependencies(cloudfall_fixtures cf_tracer_counter)

@@ -5,10 +5,11 @@
 
 #include <string>
 
+#include "cloudfall/role.hpp"
 #include "cloudfall/roles.hpp"
 #include "cloudfall_core/config.hpp"
 #include "cloudfall_core/plugin_manager.hpp"
-#include "cloudfall_core/spec_text.hpp"
+#include "cloudfall_core/config.hpp"
 
 using namespace cloudfall;
 using namespace cloudfall::core;
@@ -30,9 +31,9 @@ ParamSpec heating_spec() {
 TEST_CASE("the template of a spec with erg/s validates as printed", "[describe]") {
   const std::string yaml = kIc + yaml_template(heating_spec(), "cooling");
   CHECK(yaml.find("Gamma: 1e-26 erg/s") != std::string::npos);
-  auto lookup = [](Role r, const std::string& name, const SourceLocation& w) -> ParamSpec {
-    if (r == Role::Cooling && name == "heat") return heating_spec();
-    if (r == Role::InitialConditions) {
+  auto lookup = [](const std::string& r, const std::string& name, const SourceLocation& w) -> ParamSpec {
+    if (r == "cooling" && name == "heat") return heating_spec();
+    if (r == "initial_conditions") {
       ParamSpec s("random_sphere", "test");
       s.optional<long long>("particles", 10, "n");
       return s;
@@ -41,7 +42,7 @@ TEST_CASE("the template of a spec with erg/s validates as printed", "[describe]"
   };
   INFO(yaml);
   RunConfig c = ConfigDocument::from_string(yaml, "template.yaml").resolve(lookup);
-  CHECK(c.find(Role::Cooling)->params.get<double>("Gamma") == Approx(1e-26));
+  CHECK(c.find("cooling")->params.get<double>("Gamma") == Approx(1e-26));
 }
 
 TEST_CASE("every shipped plugin's describe template validates", "[describe]") {
@@ -49,10 +50,10 @@ TEST_CASE("every shipped plugin's describe template validates", "[describe]") {
   const auto plugins = pm.list_all();
   REQUIRE(plugins.size() >= 3);
   for (const auto& p : plugins) {
-    const std::string section = yaml_template(p.descriptor->describe(), role_section(p.role));
-    const std::string yaml = (p.role == Role::InitialConditions ? "" : kIc) + section;
+    const std::string section = yaml_template(p.descriptor->describe(), role_info(p.role).section);
+    const std::string yaml = (p.role == "initial_conditions" ? "" : kIc) + section;
     INFO(p.name << ":\n" << yaml);
     CHECK_NOTHROW(ConfigDocument::from_string(yaml, p.name + ".yaml")
-                      .resolve([&](Role r, const std::string& n, const SourceLocation& w) { return pm.describe(r, n, w); }));
+                      .resolve([&](const std::string& r, const std::string& n, const SourceLocation& w) { return pm.describe(r, n, w); }));
   }
 }

@@ -3,26 +3,21 @@
 #include <filesystem>
 
 #include "cloudfall/errors.hpp"
+#include "cloudfall/role.hpp"
 #include "commands.hpp"
 
 namespace cloudfall::cli {
 
 using core::PluginManager;
 
-namespace {
-
-// Every role, in the order of the run file. The one place the CLI lists the roles.
-const Role kRoles[] = {Role::InitialConditions, Role::Eos,        Role::Hydro,      Role::Gravity,
-                       Role::Cooling,           Role::Integrator, Role::Diagnostics};
-
-}  // namespace
-
-std::pair<Role, core::PluginInfo> find_any_role(PluginManager& pm, const std::string& name) {
-  for (Role r : kRoles) {
+// The one place the CLI walks the roles (the role registry, role.hpp): the role whose library
+// file (libcf_<prefix>_NAME.so) is on the path.
+std::pair<std::string, core::PluginInfo> find_any_role(PluginManager& pm, const std::string& name) {
+  for (const RoleInfo& r : roles()) {
     std::error_code ec;
     for (const auto& d : pm.dirs())
-      if (std::filesystem::exists(std::filesystem::path(d) / PluginManager::library_file(r, name), ec))
-        return {r, pm.find(r, name)};
+      if (std::filesystem::exists(std::filesystem::path(d) / PluginManager::library_file(r.name, name), ec))
+        return {r.name, pm.find(r.name, name)};
   }
   const auto all = pm.list_all();
   for (const auto& p : all)  // a library that registers `name` under another file name:

@@ -11,9 +11,9 @@
 
 namespace cloudfall::cli {
 
-// The role whose library file (libcf_<prefix>_NAME.so) is on the path, and the plugin; throws
+// The role (its name) whose library file (libcf_<prefix>_NAME.so) is on the path, and the plugin; throws
 // Error naming the nearest plugin and every plugin found otherwise.
-std::pair<Role, core::PluginInfo> find_any_role(core::PluginManager& pm, const std::string& name);
+std::pair<std::string, core::PluginInfo> find_any_role(core::PluginManager& pm, const std::string& name);
 
 // --set values; a malformed one is a UsageError.
 std::vector<core::Override> parse_overrides(const std::vector<std::string>& sets);

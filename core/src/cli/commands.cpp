@@ -9,7 +9,6 @@
 #include "cloudfall_core/config.hpp"
 #include "cloudfall_core/run_log.hpp"
 #include "cloudfall_core/simulation.hpp"
-#include "cloudfall_core/spec_text.hpp"
 #include "command_support.hpp"
 
 namespace cloudfall::cli {
@@ -47,6 +46,7 @@ int cmd_check(const Options& o) {
   State state;
   core::initialise_state(modules, state, run.units, log);
   for (const auto& w : run.plugins->warnings()) std::cerr << "warning: " << w << "\n";
+  for (const auto& n : run.config.notes) std::cerr << "warning: " << n << "\n";
   std::cerr << opts.config_file << ": ok (" << run.config.modules.size() << " modules, " << state.particles.size()
             << " particles)\n";
   return 0;
@@ -58,7 +58,7 @@ int cmd_plugins(const Options& o) {
   std::cout << std::left << std::setw(22) << "name" << std::setw(20) << "role" << std::setw(9) << "version"
             << "description\n";
   for (const auto& p : all)
-    std::cout << std::setw(22) << p.name << std::setw(20) << role_section(p.role) << std::setw(9) << p.version
+    std::cout << std::setw(22) << p.name << std::setw(20) << p.role << std::setw(9) << p.version
               << p.description << "\n"
               << std::setw(51) << "" << p.path << "\n";
   for (const auto& w : pm.warnings()) std::cerr << "warning: " << w << "\n";
@@ -74,10 +74,7 @@ int cmd_describe(const Options& o) {
   if (o.positional.size() != 1) throw UsageError("describe takes one plugin name: cloudfall describe sph");
   PluginManager pm(PluginManager::search_path(o.plugin_dirs, {}));
   auto [role, info] = find_any_role(pm, o.positional[0]);
-  const ParamSpec spec = info.descriptor->describe();
-  std::cout << spec.name << " (" << role_section(role) << "): " << spec.description << "\n\nparameters:\n";
-  core::print_parameters(std::cout, spec);
-  std::cout << "\nYAML template:\n" << core::yaml_template(spec, role_section(role));
+  core::describe_plugin(std::cout, info.descriptor->describe(), role);
   std::cout << "\nlibrary: " << info.path << " (version " << info.version << ", SDK " << info.sdk_version << ")\n";
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cloudfall/role.hpp"
 #include "cloudfall/roles.hpp"
 #include "cloudfall/units.hpp"
 #include "cloudfall_core/config.hpp"
@@ -103,14 +104,15 @@ int cmd_tabulate(const Options& o) {
   core::PluginManager pm(core::PluginManager::search_path(o.plugin_dirs, {}));
   auto [role, info] = find_any_role(pm, name);
   // The plugin's parameters: defaults, with --set NAME.key=value (or section.key=value) applied.
-  const std::string yaml = std::string(role_section(role)) + ":\n  plugin: " + name + "\n";
+  const std::string section = role_info(role).section;
+  const std::string yaml = section + ":\n  plugin: " + name + "\n";
   std::vector<core::Override> ov = parse_overrides(o.sets);
   for (auto& x : ov) {
     auto dot = x.key.find('.');
-    if (x.key.substr(0, dot) == name) x.key = std::string(role_section(role)) + x.key.substr(dot);
+    if (x.key.substr(0, dot) == name) x.key = section + x.key.substr(dot);
   }
   core::ConfigDocument doc = core::ConfigDocument::from_string(yaml, "tabulate", ov);
-  core::RunConfig cfg = doc.resolve([&](Role r, const std::string& n, const SourceLocation& w) {
+  core::RunConfig cfg = doc.resolve([&](const std::string& r, const std::string& n, const SourceLocation& w) {
     return pm.describe(r, n, w);
   });
   core::RunLog log;
@@ -119,12 +121,8 @@ int cmd_tabulate(const Options& o) {
   ctx.log = &log;
   const core::ModuleSelection* sel = cfg.find(role);
   Table table;
-  auto tabulate = [&](auto handle) { table = handle->tabulate(axis_values(name, handle->tabulate_axes(), o.axes)); };
-  switch (role) {
-    case Role::Eos: tabulate(pm.create<Eos>(name, sel->params, ctx)); break;
-    case Role::Cooling: tabulate(pm.create<Cooling>(name, sel->params, ctx)); break;
-    default: throw Error("plugin '" + name + "' (" + role_section(role) + ") has nothing to tabulate");
-  }
+  auto module = pm.create_module(role, name, sel->params, ctx);
+  table = module->tabulate(axis_values(name, module->tabulate_axes(), o.axes));
   print_csv(table);
   return 0;
 }

@@ -29,13 +29,13 @@ bool exports_plugin_stamp(const std::string& path) {
 std::string rename_advice(const PluginInfo& info) {
   const std::string file = fs::path(info.path).filename().string();
   const std::string right = PluginManager::library_file(info.role, info.name);
-  return fs::path(info.path).string() + " registers '" + info.name + "' in the " + role_section(info.role) +
+  return fs::path(info.path).string() + " registers '" + info.name + "' in the " + info.role +
          " role (CLOUDFALL_PLUGIN(..., \"" + info.name + "\", ...)), so its file must be named " + right +
-         ": rename " + file + " to " + right + " (cloudfall_add_plugin(ROLE " + role_section(info.role) + " NAME " +
-         info.name + " ...) names it so)";
+         ": rename " + file + " to " + right + " (cloudfall_add_plugin(ROLE " + info.role + " NAME " + info.name +
+         " ...) names it so)";
 }
 
-std::string PluginManager::elsewhere_on_path(Role role, const std::string& name) {
+std::string PluginManager::elsewhere_on_path(const std::string& role, const std::string& name) {
   warn_unprefixed();
   std::vector<std::string> files = unprefixed_;
   for (const auto& dir : dirs_) {
@@ -56,10 +56,10 @@ std::string PluginManager::elsewhere_on_path(Role role, const std::string& name)
     }
     if (l.info.name != name) continue;
     if (l.info.role != role)
-      return "plugin '" + name + "' plays the " + role_section(l.info.role) + " role, not " + role_section(role) +
+      return "plugin '" + name + "' plays the " + l.info.role + " role, not " + role +
              (fs::path(f).filename() == library_file(l.info.role, name)
-                  ? ": it belongs in the " + std::string(role_section(l.info.role)) + " section (" + f + ")"
-                  : ": " + rename_advice(l.info) + "; and it belongs in the " + role_section(l.info.role) +
+                  ? ": it belongs in the " + role_info(l.info.role).section + " section (" + f + ")"
+                  : ": " + rename_advice(l.info) + "; and it belongs in the " + role_info(l.info.role).section +
                         " section");
     return rename_advice(l.info);
   }

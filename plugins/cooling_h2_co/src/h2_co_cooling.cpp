@@ -77,7 +77,7 @@ ParamSpec H2CoCooling::describe() {
   s.optional<bool>("co", true, "CO rotational cooling (ML91 eqs. 4.2-4.3)");
   s.optional<bool>("h2_h", true, "H2 cooling by collisions with H atoms (ML91 eq. 4.4)");
   s.optional<bool>("h2_h2", true, "H2 cooling by collisions with H2 (HM79; gamma_J^H2 unverified)");
-  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (molecular.md 2.6)");
+  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (docs/physics/cooling.md §7)");
   s.optional<double>("cr_coefficient", 6.4e-28,
                      "cosmic-ray heating per H2 molecule (Goldsmith & Langer 1978), erg/s")
       .min(0.0);
@@ -138,14 +138,14 @@ H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
 
 void H2CoCooling::setup(State& s) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
-  s.declare_metric(metric_evals_mean, "mean evaluations of f per implicit (eq.-5.1-form) solve in the last step");
-  s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
-  s.declare_metric(metric_substeps_mean, "mean sub-steps per particle in the last step (1: no sub-cycling)");
-  s.declare_metric(metric_substeps_max, "largest number of sub-steps of one particle in the last step");
-  s.declare_metric(metric_solves_mean, "mean implicit solves per particle in the last step (tr_bdf2: 2 per sub-step)");
-  s.declare_metric(metric_fallbacks, "tr_bdf2 sub-steps redone as backward Euler (monotonicity guard) in the last step");
-  s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
-  s.declare_metric(metric_unconverged,
+  metric_evals_mean_handle_ = s.declare_metric(metric_evals_mean, "mean evaluations of f per implicit (eq.-5.1-form) solve in the last step");
+  metric_evals_max_handle_ = s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
+  metric_substeps_mean_handle_ = s.declare_metric(metric_substeps_mean, "mean sub-steps per particle in the last step (1: no sub-cycling)");
+  metric_substeps_max_handle_ = s.declare_metric(metric_substeps_max, "largest number of sub-steps of one particle in the last step");
+  metric_solves_mean_handle_ = s.declare_metric(metric_solves_mean, "mean implicit solves per particle in the last step (tr_bdf2: 2 per sub-step)");
+  metric_fallbacks_handle_ = s.declare_metric(metric_fallbacks, "tr_bdf2 sub-steps redone as backward Euler (monotonicity guard) in the last step");
+  metric_t_cool_min_handle_ = s.declare_metric(metric_t_cool_min, "shortest cooling time rho u / |Lambda - Gamma| after the last step (code time)");
+  metric_unconverged_handle_ = s.declare_metric(metric_unconverged,
                    "particle updates so far with a sub-step solve that ended on the floor, ceiling or iteration cap");
 }
 
@@ -153,7 +153,7 @@ double H2CoCooling::dissociation_from_mu(double mu) const {
   return std::clamp((2.0 / mu - 0.5 * Y_) / X_ - 1.0, 0.0, 1.0);
 }
 
-void H2CoCooling::energy_update(State& s, double dt) {
+void H2CoCooling::energy_update(State& s, const double* u_start, double dt) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
   const Eos& eos = *s.eos;
   Particles& p = s.particles;
@@ -170,14 +170,14 @@ void H2CoCooling::energy_update(State& s, double dt) {
     reduction(max : evaluations_max, substeps_max) reduction(min : t_cool_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
     const auto i = static_cast<std::size_t>(si);
-    const double rho_code = p.rho[i];  // rho_half on entry (molecular.md 1.7(2): u(T1) at rho_half)
+    const double rho_code = p.rho[i];  // rho_half on entry (docs/physics/molecular_eos.md §9(2): u(T1) at rho_half)
     cooling::ImplicitEnergyStep step;
     step.rho = rho_code * rho_unit;
     step.n = step.rho * nH_per_rho;
     step.dt = dt_s;
     // T0 from u at the start of the step (p.T may already hold the midpoint temperature)
-    step.T0 = eos.T_of_u(s.u_start[i], rho_code);
-    step.u_start = s.u_start[i] * e_unit;  // erg/g
+    step.T0 = eos.T_of_u(u_start[i], rho_code);
+    step.u_start = u_start[i] * e_unit;  // erg/g
     step.heating = dt * p.dudt[i] * e_unit;  // dt Q_half, erg/g (held constant over sub-steps)
     auto u_of_T = [&](double T) { return eos.u_of_T(T, rho_code) * e_unit; };
     auto net_cooling = [&](double n_tot, double T) {
@@ -202,14 +202,14 @@ void H2CoCooling::energy_update(State& s, double dt) {
   updates_ += n;
   evaluations_ += evaluations;
   unconverged_ += unconverged;
-  s.set_metric(metric_evals_mean, solves > 0 ? static_cast<double>(evaluations) / static_cast<double>(solves) : 0.0);
-  s.set_metric(metric_solves_mean, n > 0 ? static_cast<double>(solves) / static_cast<double>(n) : 0.0);
-  s.set_metric(metric_fallbacks, static_cast<double>(fallbacks));
-  s.set_metric(metric_evals_max, evaluations_max);
-  s.set_metric(metric_substeps_mean, n > 0 ? static_cast<double>(substeps) / static_cast<double>(n) : 0.0);
-  s.set_metric(metric_substeps_max, substeps_max);
-  s.set_metric(metric_t_cool_min, t_cool_min);
-  s.set_metric(metric_unconverged, static_cast<double>(unconverged_));
+  s.set_metric(metric_evals_mean_handle_, solves > 0 ? static_cast<double>(evaluations) / static_cast<double>(solves) : 0.0);
+  s.set_metric(metric_solves_mean_handle_, n > 0 ? static_cast<double>(solves) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_fallbacks_handle_, static_cast<double>(fallbacks));
+  s.set_metric(metric_evals_max_handle_, evaluations_max);
+  s.set_metric(metric_substeps_mean_handle_, n > 0 ? static_cast<double>(substeps) / static_cast<double>(n) : 0.0);
+  s.set_metric(metric_substeps_max_handle_, substeps_max);
+  s.set_metric(metric_t_cool_min_handle_, t_cool_min);
+  s.set_metric(metric_unconverged_handle_, static_cast<double>(unconverged_));
 }
 
 double H2CoCooling::minimum_cooling_time(const State& s) const {
@@ -265,7 +265,7 @@ Table H2CoCooling::tabulate(const std::vector<std::vector<double>>& axes) const 
   gas.X = X_;
   gas.Y = Y_;
   Table t;
-  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (molecular.md 2.7).
+  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (docs/physics/cooling.md §9).
   t.columns = {"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2", "lambda_h2_h", "heating_cr", "t_cool",
                "y"};
   for (double n_tot : axes.at(0)) {

@@ -47,13 +47,12 @@ class LagrangianRadii final : public cloudfall::Diagnostics {
     for (double f : fractions_) {
       char name[64];
       std::snprintf(name, sizeof name, "lagrangian_radii.r%g", 100 * f);
-      names_.push_back(name);
-      s.declare_metric(name, "radius enclosing " + std::to_string(100 * f) + "% of the mass (" + unit_ + ")");
+      columns_.push_back(s.declare_metric(name, "radius enclosing " + std::to_string(100 * f) + "% of the gas mass (" + unit_ + ")"));
     }
   }
 
   void analyse(cloudfall::State& s, const std::string&) override {
-    if (s.step % every_ != 0) return;
+    if (s.step() % every_ != 0) return;
     const auto& p = s.particles;
     const std::size_t n = p.size();
     double m = 0, cx = 0, cy = 0, cz = 0;
@@ -67,7 +66,7 @@ class LagrangianRadii final : public cloudfall::Diagnostics {
     std::vector<double> r(n);
     for (std::size_t i = 0; i < n; ++i) r[i] = std::hypot(p.x[i] - cx, p.y[i] - cy, p.z[i] - cz);
     const std::vector<double> radii = lagrangian_radii(r, p.m, fractions_);
-    for (std::size_t k = 0; k < radii.size(); ++k) s.set_metric(names_[k], radii[k] / code_per_unit_);
+    for (std::size_t k = 0; k < radii.size(); ++k) s.set_metric(columns_[k], radii[k] / code_per_unit_);
   }
 
  private:
@@ -75,7 +74,7 @@ class LagrangianRadii final : public cloudfall::Diagnostics {
   long long every_;
   std::string unit_;
   double code_per_unit_ = 1;
-  std::vector<std::string> names_;
+  std::vector<cloudfall::MetricHandle> columns_;  // one stats.csv column per fraction
 };
 
 }  // namespace example

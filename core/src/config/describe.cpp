@@ -1,22 +1,18 @@
-// `cloudfall describe`: a spec as a parameter table and a YAML template.
-#include "cloudfall_core/spec_text.hpp"
-
+// `cloudfall describe NAME`: a plugin's parameters and a YAML template.
 #include <algorithm>
 #include <iomanip>
+#include <ostream>
 #include <sstream>
+
+#include "cloudfall/role.hpp"
+#include "cloudfall_core/config.hpp"
 
 namespace cloudfall::core {
 
-namespace {
-
-// The unit written after a value in the template: none for plain numbers.
-std::string template_unit(const ParamDef& d) {
-  return d.unit.empty() || d.unit == "1" || d.unit == "code" ? std::string() : " " + d.unit;
-}
-
-}  // namespace
-
-void print_parameters(std::ostream& os, const ParamSpec& spec) {
+void describe_plugin(std::ostream& os, const ParamSpec& spec, const std::string& role) {
+  const RoleInfo* info = find_role(role);
+  const std::string section = info ? info->section : role;
+  os << spec.name << " (" << role << "): " << spec.description << "\n\nparameters:\n";
   std::size_t w = 4;
   for (const auto& d : spec.params()) w = std::max(w, d.name.size());
   for (const auto& d : spec.params()) {
@@ -25,8 +21,13 @@ void print_parameters(std::ostream& os, const ParamSpec& spec) {
        << (d.unit.empty() || d.unit == "1" ? "" : " " + d.unit) << "\n"
        << "  " << std::string(w, ' ') << "  " << d.doc << "\n"
        << "  " << std::string(w, ' ') << "  allowed: " << d.allowed()
-       << (d.fallback.empty() ? "" : "; falls back to " + d.fallback) << "\n";
+       << (d.fallback.empty() ? "" : "; defaults to " + d.fallback + " when that is set") << "\n";
   }
+  if (!spec.rules().empty()) {
+    os << "\nrules:\n";
+    for (const auto& r : spec.rules()) os << "  " << r.describe() << "\n";
+  }
+  os << "\nYAML template:\n" << yaml_template(spec, section);
 }
 
 std::string yaml_template(const ParamSpec& spec, const std::string& section) {
@@ -34,10 +35,11 @@ std::string yaml_template(const ParamSpec& spec, const std::string& section) {
   os << section << ":\n  plugin: " << spec.name << "\n";
   for (const auto& d : spec.params()) {
     const std::string def = d.default_value ? format_value(*d.default_value) : "";
-    // A list or vector with a unit cannot carry the unit word: its default is in the declared unit.
+    // Only a scalar carries its unit word: a list's or vector's default is in the declared unit.
     const bool scalar = d.type == ParamType::Real || d.type == ParamType::Integer;
+    const bool plain = d.unit.empty() || d.unit == "1" || d.unit == "code";
     os << "  " << (d.default_value || d.required ? "" : "# ") << d.name << ": " << def
-       << (def.empty() || !scalar ? "" : template_unit(d)) << "    # " << (d.required ? "required: " : "")
+       << (def.empty() || !scalar || plain ? "" : " " + d.unit) << "    # " << (d.required ? "required: " : "")
        << d.doc << "\n";
   }
   return os.str();
