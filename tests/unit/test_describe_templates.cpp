@@ -1,6 +1,7 @@
 // `cloudfall describe` never prints a template that validation rejects: every plugin found in
-// the build tree's plugin folder, and a spec with the power unit erg/s, round-trip through the
-// validator with their template as the run file's section.
+// the build tree's plugin folder (its required keys, which the template leaves for the user,
+// filled in), and a spec with the power unit erg/s, round-trip through the validator with their
+// template as the run file's section.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -50,7 +51,17 @@ TEST_CASE("every shipped plugin's describe template validates", "[describe]") {
   const auto plugins = pm.list_all();
   REQUIRE(plugins.size() >= 3);
   for (const auto& p : plugins) {
-    const std::string section = yaml_template(p.descriptor->describe(), role_info(p.role).section);
+    const ParamSpec spec = p.descriptor->describe();
+    std::string section = yaml_template(spec, role_info(p.role).section);
+    // A required key has no value in the template (the user must give one): fill in 1 in its unit.
+    for (const auto& d : spec.params()) {
+      if (!d.required) continue;
+      const std::string key = "\n  " + d.name + ": ";
+      const std::size_t at = section.find(key);
+      REQUIRE(at != std::string::npos);
+      const bool plain = d.unit.empty() || d.unit == "1" || d.unit == "code";
+      section.insert(at + key.size(), "1" + (plain ? std::string() : " " + d.unit));
+    }
     const std::string yaml = (p.role == "initial_conditions" ? "" : kIc) + section;
     INFO(p.name << ":\n" << yaml);
     CHECK_NOTHROW(ConfigDocument::from_string(yaml, p.name + ".yaml")
