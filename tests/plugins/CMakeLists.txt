@@ -10,3 +10,6 @@ add_custom_target(cloudfall_fixtures DEPENDS cf_gravity_abi_mismatch cf_gravity_
 cloudfall_add_plugin(cf_tracer_counter SOURCES src/tracer_counter.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
 target_include_directories(cf_tracer_counter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_dependencies(cloudfall_fixtures cf_tracer_counter)
+# Initial conditions with a sink particle beside the gas (tests/unit/test_particle_types.cpp).
+cloudfall_add_plugin(cf_ic_gas_and_sink SOURCES src/gas_and_sink.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+add_dependencies(cloudfall_fixtures cf_ic_gas_and_sink)

@@ -10,12 +10,9 @@ namespace cloudfall::plugins {
 
 namespace {
 
-mg::Settings::Sizing sizing_of(const std::string& s) {
-  if (s == "cell_width_over_h") return mg::Settings::Sizing::cell_width_over_h;
-  if (s == "cells_across") return mg::Settings::Sizing::cells_across;
-  if (s == "cell_width") return mg::Settings::Sizing::cell_width;
-  return mg::Settings::Sizing::cell_budget;
-}
+using Sizing = mg::Settings::Sizing;
+enum class MultipoleSource { Grid, Particles };
+enum class Cycle { V = 1, W = 2 };  // the cycle index gamma
 
 std::string fmt(const char* f, double a) {
   char buf[64];
@@ -30,10 +27,13 @@ ParamSpec MultigridGravityModule::describe() {
   ParamSpec s("multigrid",
               "self-gravity by multigrid on a snug fine grid with a coarse cubical box for its boundary (ML91 sec. 6), "
               "fourth-order Mehrstellen scheme");
-  s.optional<std::string>("sizing", "cells",
-                          "how the fine cell width H is chosen: cells (a cell budget, ML91's ~80,000), cell_width_over_h "
-                          "(H = factor x median h), cells_across (cells along the longest axis), cell_width (H given)")
-      .choices({"cells", "cell_width_over_h", "cells_across", "cell_width"});
+  s.choice("sizing", Sizing::cell_budget,
+           {{"cells", Sizing::cell_budget},
+            {"cell_width_over_h", Sizing::cell_width_over_h},
+            {"cells_across", Sizing::cells_across},
+            {"cell_width", Sizing::cell_width}},
+           "how the fine cell width H is chosen: cells (a cell budget, ML91's ~80,000), cell_width_over_h "
+           "(H = factor x median h), cells_across (cells along the longest axis), cell_width (H given)");
   s.optional<long long>("cells", d.cell_budget, "fine-grid cell budget with sizing: cells (ML91: ~80,000)")
       .min(512)
       .max(1.0e9);
@@ -56,9 +56,9 @@ ParamSpec MultigridGravityModule::describe() {
   s.optional<long long>("multipole_order", d.multipole_order,
                         "highest multipole order l of the coarse cube's surface potential (2 = quadrupole)")
       .range(2, 40);
-  s.optional<std::string>("multipole_source", "grid",
-                          "moments from the coarse grid's vertex masses (grid: cost independent of N) or from the particles")
-      .choices({"grid", "particles"});
+  s.choice("multipole_source", MultipoleSource::Grid,
+           {{"grid", MultipoleSource::Grid}, {"particles", MultipoleSource::Particles}},
+           "moments from the coarse grid's vertex masses (grid: cost independent of N) or from the particles");
   s.optional<double>("coarse_box_ratio", d.coarse_box_ratio,
                      "the coarse cube's half-side is at least this times the matter's radius about the centre of mass")
       .range(1.0, 10.0);
@@ -69,7 +69,7 @@ ParamSpec MultigridGravityModule::describe() {
       .min_exclusive(0.0)
       .max(1.0);
   s.optional<long long>("max_cycles", d.max_cycles, "most multigrid cycles per grid and solve").range(1, 1000);
-  s.optional<std::string>("cycle", "V", "multigrid cycle: V or W").choices({"V", "W"});
+  s.choice("cycle", Cycle::V, {{"V", Cycle::V}, {"W", Cycle::W}}, "multigrid cycle: V or W");
   s.optional<long long>("pre_sweeps", d.pre_sweeps, "coloured Gauss-Seidel sweeps before each coarse-grid correction")
       .range(0, 10);
   s.optional<long long>("post_sweeps", d.post_sweeps, "coloured Gauss-Seidel sweeps after each coarse-grid correction")
@@ -89,13 +89,14 @@ ParamSpec MultigridGravityModule::describe() {
   s.optional<long long>("max_cells", d.max_cells, "refuse a fine grid of more cells than this (a run-away particle guard)")
       .min(4096)
       .max(4.0e9);
+  // Keys that belong to another sizing mode are errors, not silently ignored.
+  for (const char* key : {"cells", "cell_width_over_h", "cells_across", "cell_width"}) s.only_with(key, "sizing", key);
   return s;
 }
 
 mg::Settings MultigridGravityModule::settings_from(const Params& p) {
   mg::Settings s;
-  const std::string sizing = p.get<std::string>("sizing");
-  s.sizing = sizing_of(sizing);
+  s.sizing = p.get<Sizing>("sizing");
   s.cell_budget = p.get<long long>("cells");
   s.cell_width_over_h = p.get<double>("cell_width_over_h");
   s.cells_across = p.get<int>("cells_across");
@@ -104,12 +105,12 @@ mg::Settings MultigridGravityModule::settings_from(const Params& p) {
   s.min_vertices = p.get<int>("min_vertices");
   s.margin_cells = p.get<int>("margin_cells");
   s.multipole_order = p.get<int>("multipole_order");
-  s.multipole_from_particles = p.get<std::string>("multipole_source") == "particles";
+  s.multipole_from_particles = p.get<MultipoleSource>("multipole_source") == MultipoleSource::Particles;
   s.coarse_box_ratio = p.get<double>("coarse_box_ratio");
   s.cubic_fine_box = p.get<bool>("cubic_fine_box");
   s.tolerance = p.get<double>("tolerance");
   s.max_cycles = p.get<int>("max_cycles");
-  s.gamma = p.get<std::string>("cycle") == "W" ? 2 : 1;
+  s.gamma = static_cast<int>(p.get<Cycle>("cycle"));
   s.pre_sweeps = p.get<int>("pre_sweeps");
   s.post_sweeps = p.get<int>("post_sweeps");
   s.deconvolve = p.get<int>("deconvolve");
@@ -119,12 +120,6 @@ mg::Settings MultigridGravityModule::settings_from(const Params& p) {
   s.max_cells = p.get<long long>("max_cells");
   s.accumulate = true;  // the gravity role adds to the accelerations
 
-  // Keys that belong to another sizing mode are errors, not silently ignored.
-  const char* mode_key[] = {"cells", "cell_width_over_h", "cells_across", "cell_width"};
-  const char* mode_name[] = {"cells", "cell_width_over_h", "cells_across", "cell_width"};
-  for (int i = 0; i < 4; ++i)
-    if (p.given(mode_key[i]) && sizing != mode_name[i])
-      p.error(mode_key[i], std::string("only applies with sizing: ") + mode_name[i] + " (sizing is " + sizing + ")");
   if (s.deconvolve == 2 && s.margin_cells < 5)
     p.error("margin_cells", "must be at least 5 with deconvolve: 2 (the five-point filter needs two more vertices)");
   if (s.sizing == mg::Settings::Sizing::cells_across && s.cells_across <= 2 * s.margin_cells)
