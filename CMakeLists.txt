@@ -45,6 +45,9 @@ if(CLOUDFALL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Code shared by several plugins (static libraries they link; never another plugin's sources).
+add_subdirectory(shared)
+
 # Every plugin is its own folder with its own CMakeLists.txt.
 file(GLOB _plugin_dirs LIST_DIRECTORIES true "${PROJECT_SOURCE_DIR}/plugins/*")
 list(SORT _plugin_dirs)
@@ -56,6 +59,18 @@ foreach(_dir ${_plugin_dirs})
   endif()
   if(EXISTS "${_dir}/CMakeLists.txt")
     add_subdirectory(${_dir})
+  endif()
+endforeach()
+
+# Tests that create another plugin by name (cloudfall_add_test(... PLUGINS cf_eos_molecular)) are built
+# after it when it is part of this build; without it they fail with the plugin manager's message.
+get_property(_test_plugins GLOBAL PROPERTY CLOUDFALL_TEST_PLUGINS)
+foreach(_pair ${_test_plugins})
+  string(REPLACE "|" ";" _pair "${_pair}")
+  list(GET _pair 0 _test)
+  list(GET _pair 1 _plugin)
+  if(TARGET ${_plugin})
+    add_dependencies(${_test} ${_plugin})
   endif()
 endforeach()
 

@@ -37,3 +37,8 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:c
   -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_work -DFIXTURES=${PROJECT_BINARY_DIR}/tests/fixtures
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
 set_tests_properties(cli.bad_input PROPERTIES LABELS "unit;cli")
+
+# No plugin's CMake file names another plugin's folder (issue 9: explicit links between modules).
+add_test(NAME cmake.plugin_folders_independent
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/plugin_folders_independent.cmake)
+set_tests_properties(cmake.plugin_folders_independent PROPERTIES LABELS "unit;cmake")

@@ -1,34 +1,34 @@
 # libcf_cooling_h2_co.so: the `h2_co` cooling of ML91 sec. 4 with the implicit update of sec. 5
-# (YAML `cooling: {plugin: h2_co}`). It uses y(T, rho) of ML91 eq. 3.4 from the molecular EOS
-# folder (for `cloudfall tabulate`); in a run, u(T) and mu(T) come from the run's EOS.
-set(CF_EOS_MOLECULAR_SRC ${CMAKE_CURRENT_SOURCE_DIR}/../eos_molecular/src)
-set(CF_H2_CO_PHYSICS src/h2_co_cooling_physics.cpp src/h2_co_cooling_table.cpp
-                     ${CF_EOS_MOLECULAR_SRC}/molecular_eos_physics.cpp)
+# (YAML `cooling: {plugin: h2_co}`). In a run, y, X, u(T) and T(u) come from the run's EOS (the
+# Eos role's composition queries); the shared library cloudfall_molecular (ML91 sec. 3) gives the
+# rate table its interpolant and `cloudfall tabulate h2_co`, which has no EOS, y(T, rho) of eq. 3.4.
+set(CF_H2_CO_PHYSICS src/h2_co_cooling_physics.cpp src/h2_co_cooling_table.cpp)
 
 cloudfall_add_plugin(cf_cooling_h2_co
   SOURCES src/plugin.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS}
-  LIBRARIES OpenMP::OpenMP_CXX)
-target_include_directories(cf_cooling_h2_co PRIVATE src ${CF_EOS_MOLECULAR_SRC})
+  LIBRARIES cloudfall_molecular OpenMP::OpenMP_CXX)
+target_include_directories(cf_cooling_h2_co PRIVATE src)
 
 if(CLOUDFALL_BUILD_TESTS)
-  # the molecular EOS (table and plugin class) provides u(T) in the tests
-  set(CF_H2_CO_TEST_EOS ${CF_EOS_MOLECULAR_SRC}/molecular_table.cpp ${CF_EOS_MOLECULAR_SRC}/molecular_eos.cpp)
+  # the plugin-class tests run with the real molecular EOS, created by name through the plugin manager
   cloudfall_add_test(test_cooling_h2_co
     SOURCES tests/test_h2_co_cooling.cpp tests/test_cooling_table.cpp tests/test_implicit_energy.cpp
-            tests/test_h2_co_cooling_plugin.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS} ${CF_H2_CO_TEST_EOS}
-    LIBRARIES OpenMP::OpenMP_CXX)
-  target_include_directories(test_cooling_h2_co PRIVATE src ${CF_EOS_MOLECULAR_SRC})
+            tests/test_h2_co_cooling_plugin.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS}
+    LIBRARIES cloudfall_molecular OpenMP::OpenMP_CXX
+    PLUGINS cf_eos_molecular cf_eos_isothermal cf_eos_ideal_gas)
+  target_include_directories(test_cooling_h2_co PRIVATE src ${PROJECT_SOURCE_DIR}/core/include)
   # static parcel against an independent ODE integration (a few seconds)
   cloudfall_add_test(test_cooling_h2_co_parcel
-    SOURCES tests/test_static_parcel.cpp ${CF_H2_CO_PHYSICS} ${CF_EOS_MOLECULAR_SRC}/molecular_table.cpp
-    LIBRARIES OpenMP::OpenMP_CXX
+    SOURCES tests/test_static_parcel.cpp ${CF_H2_CO_PHYSICS}
+    LIBRARIES cloudfall_molecular OpenMP::OpenMP_CXX
     LABELS validation)
-  target_include_directories(test_cooling_h2_co_parcel PRIVATE src ${CF_EOS_MOLECULAR_SRC})
+  target_include_directories(test_cooling_h2_co_parcel PRIVATE src)
 endif()
 
-# cf_bench_thermo: ns per particle of the molecular EOS and of the implicit cooling update
-# (scripts/run-benchmarks); plain executable, linked to the core like the tests.
-add_executable(cf_bench_thermo bench/bench_cooling.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS}
-               ${CF_EOS_MOLECULAR_SRC}/molecular_table.cpp ${CF_EOS_MOLECULAR_SRC}/molecular_eos.cpp)
-target_include_directories(cf_bench_thermo PRIVATE src ${CF_EOS_MOLECULAR_SRC})
-target_link_libraries(cf_bench_thermo PRIVATE cloudfall_core OpenMP::OpenMP_CXX)
+# cf_bench_thermo: ns per particle of the molecular EOS (loaded by name, as in a run) and of the
+# implicit cooling update (scripts/run-benchmarks); plain executable, linked to the core like the tests.
+add_executable(cf_bench_thermo bench/bench_cooling.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS})
+target_include_directories(cf_bench_thermo PRIVATE src ${PROJECT_SOURCE_DIR}/core/include)
+target_compile_definitions(cf_bench_thermo PRIVATE BOOST_DLL_USE_STD_FS)
+target_link_libraries(cf_bench_thermo PRIVATE cloudfall_core cloudfall_molecular OpenMP::OpenMP_CXX)
+set_property(GLOBAL APPEND PROPERTY CLOUDFALL_TEST_PLUGINS "cf_bench_thermo|cf_eos_molecular")

@@ -27,11 +27,12 @@ if(CLOUDFALL_BUILD_TESTS)
   # End-to-end validations through the host (Sod, Sedov): they run configs/tests/*.yaml.
   cloudfall_add_test(test_sph_validation
     SOURCES tests/validation/test_sph_validation.cpp ${PROJECT_SOURCE_DIR}/tests/validation/validation_support.cpp
-    LABELS validation)
+    LABELS validation
+    PLUGINS cf_hydro_sph cf_eos_ideal_gas cf_ic_lattice cf_ic_random_sphere cf_gravity_direct
+            cf_integrator_predictor_corrector)
   target_include_directories(test_sph_validation PRIVATE tests/validation ${PROJECT_SOURCE_DIR}/tests/validation
                                                          ${PROJECT_SOURCE_DIR}/core/include)
-  add_dependencies(test_sph_validation cloudfall cf_hydro_sph cf_eos_ideal_gas cf_ic_lattice cf_ic_random_sphere
-                   cf_gravity_direct cf_integrator_predictor_corrector)
+  add_dependencies(test_sph_validation cloudfall)
 endif()
 
 add_executable(cf_bench_sph bench/bench_sph.cpp $<TARGET_OBJECTS:cf_hydro_sph_physics>)

@@ -31,11 +31,15 @@ function(cloudfall_add_plugin target)
   endif()
 endfunction()
 
-# cloudfall_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...]) : a Catch2 test executable
-# registered with CTest (one test per TEST_CASE). In-tree only.
+# cloudfall_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...] [PLUGINS <plugin target>...]) : a
+# Catch2 test executable registered with CTest (one test per TEST_CASE). In-tree only. PLUGINS: plugin
+# libraries the test loads by name through the plugin manager; they are built first when present.
 function(cloudfall_add_test name)
-  cmake_parse_arguments(CFT "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(CFT "" "" "SOURCES;LIBRARIES;LABELS;PLUGINS" ${ARGN})
   add_executable(${name} ${CFT_SOURCES})
+  foreach(_plugin ${CFT_PLUGINS})
+    set_property(GLOBAL APPEND PROPERTY CLOUDFALL_TEST_PLUGINS "${name}|${_plugin}")
+  endforeach()
   target_link_libraries(${name} PRIVATE cloudfall_catch_main cloudfall_core ${CFT_LIBRARIES})
   target_compile_definitions(${name} PRIVATE
     CLOUDFALL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CLOUDFALL_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -1,9 +1,9 @@
 // cf_bench_thermo [repetitions]: cost per particle of the thermal physics of a step at the ML91
 // standard cloud (M = 1e4 Msun, R = 12.6 pc, rho = 8.077e-23 g/cm^3, 70 K, Q = 0), N = 1e5
 // particles on all OpenMP threads (run-benchmarks sets OMP_NUM_THREADS; the setting is 2):
-//   (a) the molecular EOS: `MolecularEos::update` (T(u, rho) by Newton from the previous T, plus
-//       P, c_s, y, mu) and the bare inversion `MolecularTable::T_of_u` without a guess (what the
-//       cooling does for T0 through the Eos interface);
+//   (a) the molecular EOS, loaded by name as in a run: `Eos::update` (T(u, rho) by Newton from the
+//       previous T, plus P, c_s, y, mu) and the bare inversion `MolecularTable::T_of_u` (shared
+//       library cloudfall_molecular) without a guess (what the cooling does for T0 through the Eos interface);
 //   (b) `H2CoCooling::energy_update` (T0 = T(u_start), sub-steps, solves, u(T1)) with a typical SPH
 //       step dt = 0.1 tau (~1.4 t_cool) and a small one, 0.01 tau, for the default TR-BDF2
 //       sub-stepping, the former default (backward-Euler sub-steps of 0.008 t_cool) and the
@@ -25,8 +25,11 @@
 #include <cloudfall/state.hpp>
 #include <cloudfall/units.hpp>
 
+#include <cloudfall/testing.hpp>
+
+#include "cloudfall_core/plugin_manager.hpp"
 #include "h2_co_cooling.hpp"
-#include "molecular_eos.hpp"
+#include "molecular_table.hpp"
 
 using namespace cloudfall;
 
@@ -73,7 +76,12 @@ int main(int argc, char** argv) {
   if (getloadavg(load, 3) < 1) load[0] = -1;
 
   const UnitSystem units = cloud_units();
-  plugins::MolecularEos eos(molecular::MolecularGasParams{}, molecular::MolecularTableOptions{}, units);
+  core::PluginManager plugins(core::PluginManager::search_path({}, {}));
+  RunContext ctx;
+  ctx.units = units;
+  core::ModuleHandle<Eos> eos_handle = plugins.create<Eos>(
+      "molecular", testing::resolve_params(plugins.describe(Role::Eos, "molecular")), ctx);
+  Eos& eos = *eos_handle;
   State s;
   s.units = units;
   s.eos = &eos;
@@ -106,7 +114,7 @@ int main(int argc, char** argv) {
     const Timing t = time_it(reps, n, [&] { eos.update(s); });
     std::printf("| EOS update (T(u, rho) from the previous T, P, c_s, y, mu) | - | %.1f | %.1f | - | - | - |\n", t.wall_ns,
                 t.cpu_ns);
-    const molecular::MolecularTable& table = eos.table();
+    const molecular::MolecularTable table(molecular::MolecularGasParams{}, molecular::MolecularTableOptions{});
     std::vector<double> T_out(n);
     const double e_unit = units.specific_energy_erg_g, rho_unit = units.density_g_cm3;
     const Timing t2 = time_it(reps, n, [&] {
@@ -162,10 +170,10 @@ int main(int argc, char** argv) {
       return 1e9 * median(w) / calls;
     };
     const double t_u = per_call([&](double T) { return eos.u_of_T(T, rc); });
-    const double t_mu = per_call([&](double T) { return eos.mean_molecular_weight(T, rc); });
+    const double t_mu = per_call([&](double T) { return eos.atomic_fraction(T, rc); });
     const double t_rates = per_call([&](double T) { return table.rates(36.21, T, 0.0).total; });
     const double t_inv = per_call([&](double T) { return eos.T_of_u(0.15 + 1e-3 * (T - 40.0), rc); });
-    std::printf("\nPer call, one thread (40-70 K): Eos::u_of_T %.1f ns, Eos::mean_molecular_weight %.1f ns, "
+    std::printf("\nPer call, one thread (40-70 K): Eos::u_of_T %.1f ns, Eos::atomic_fraction %.1f ns, "
                 "CoolingTable::rates %.1f ns (one evaluation of f is all three), Eos::T_of_u (no guess) %.1f ns.%s\n",
                 t_u, t_mu, t_rates, t_inv, sink == 0.123 ? " " : "");
   }

@@ -82,9 +82,12 @@ double MolecularEos::T_of_u(double u, double rho) const {
   return table_->T_of_u(u * units_.specific_energy_erg_g, rho * units_.density_g_cm3);
 }
 
+double MolecularEos::atomic_fraction(double T, double rho) const {
+  return molecular::dissociation_fraction(T, rho * units_.density_g_cm3, table_->gas());  // eq. 3.4
+}
+
 double MolecularEos::mean_molecular_weight(double T, double rho) const {
-  const double y = molecular::dissociation_fraction(T, rho * units_.density_g_cm3, table_->gas());
-  return molecular::mean_molecular_weight(y, table_->gas());
+  return molecular::mean_molecular_weight(atomic_fraction(T, rho), table_->gas());  // eq. 3.12
 }
 
 void MolecularEos::initialise(State& s) {

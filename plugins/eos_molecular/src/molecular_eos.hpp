@@ -25,7 +25,10 @@ class MolecularEos final : public Eos {
   void finish(State& s) override;
   double u_of_T(double T, double rho) const override;
   double T_of_u(double u, double rho) const override;
-  double mean_molecular_weight(double T, double rho) const override;
+  double mean_molecular_weight(double T, double rho) const override;  // eq. 3.12 with y of eq. 3.4
+  double hydrogen_fraction() const override { return table_->gas().X; }
+  double helium_fraction() const override { return table_->gas().Y; }
+  double atomic_fraction(double T, double rho) const override;  // eq. 3.4
   std::vector<TableAxis> tabulate_axes() const override;
   Table tabulate(const std::vector<std::vector<double>>& axes) const override;
 

@@ -98,3 +98,31 @@ TEST_CASE("molecular EOS: tabulate gives cgs rows", "[eos][plugin]") {
   CHECK(t.rows[0][8] == Approx(1.4116).margin(5e-5));      // gamma_u
   CHECK(t.rows[0][4] == Approx(2.2857).margin(5e-5));      // mu, eq. 3.12 with X = 0.75
 }
+
+TEST_CASE("molecular EOS: composition queries are its X, Y and the dissociation of eq. 3.4",
+          "[eos][plugin][composition]") {
+  const auto p = resolve_params(plugins::MolecularEos::describe(),
+                                {{"hydrogen_fraction", 0.7}, {"helium_fraction", 0.28}});
+  const plugins::MolecularEos eos(p, context());
+  const Eos& role = eos;  // through the role's interface, as a cooling module sees it
+  CHECK(role.hydrogen_fraction() == 0.7);
+  CHECK(role.helium_fraction() == 0.28);
+  CHECK(role.hydrogen_fraction() + role.helium_fraction() <= 1.0);
+  const molecular::MolecularGasParams& gas = eos.table().gas();
+  const double rho_unit = cloud_units().density_g_cm3;
+  for (double rho_cgs : {1e-22, 1e-18, 1e-14}) {
+    for (double T : {10.0, 1000.0, 1500.0, 2500.0, 5000.0, 2e4}) {
+      INFO("rho = " << rho_cgs << " g/cm^3, T = " << T << " K");
+      const double rho = rho_cgs / rho_unit;
+      const double y = role.atomic_fraction(T, rho);
+      CHECK(y == molecular::dissociation_fraction(T, rho_cgs, gas));  // eq. 3.4, the same function
+      CHECK(y >= 0.0);
+      CHECK(y <= 1.0);
+      // eq. 3.12: 1/mu = X (1 + y)/2 + Y/4, consistent with the reported X, Y and y
+      CHECK(1.0 / role.mean_molecular_weight(T, rho) ==
+            Approx(0.5 * role.hydrogen_fraction() * (1.0 + y) + 0.25 * role.helium_fraction()).epsilon(1e-14));
+    }
+  }
+  CHECK(role.atomic_fraction(10.0, 1e-22 / rho_unit) == 0.0);             // cold: molecular
+  CHECK(role.atomic_fraction(2e4, 1e-22 / rho_unit) == Approx(1.0).margin(1e-6));  // hot, thin: atomic
+}

@@ -1,0 +1,4 @@
+# Code that more than one plugin uses, as small static libraries that each plugin links (a plugin
+# never compiles another plugin's sources). Not part of the SDK: nothing here is installed, and a
+# library is only built when a plugin, test or benchmark that links it is.
+add_subdirectory(molecular)
