@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "molecular_eos_physics.hpp"
+#include "molecular_eos_physics.hpp"  // y of eq. 3.4 and u of eq. 3.1 for tabulate (no EOS there)
 
 namespace cloudfall::plugins {
 namespace {
@@ -83,9 +83,12 @@ ParamSpec H2CoCooling::describe() {
       .min(0.0);
   s.optional<double>("T_cutoff", 5.0, "Lambda = 0 at and below this temperature (ML91 sec. 5)").unit("K").min(0.0);
   s.optional<double>("T_cutoff_h2", 50.0, "H2 terms = 0 below this temperature (ML91 sec. 5)").unit("K").min(0.0);
-  s.optional<double>("hydrogen_fraction", 0.75, "hydrogen mass fraction X: n_tot = rho X / m_H (match the EOS)")
+  s.optional_unset<double>("hydrogen_fraction",
+                           "hydrogen mass fraction X in n_tot = rho X / m_H; defaults to the EOS's X (a different "
+                           "value is an error)")
       .range(0.0, 1.0);
-  s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y, to read y from the EOS's mu (match the EOS)")
+  s.optional_unset<double>("helium_fraction",
+                           "helium mass fraction Y; defaults to the EOS's Y (a different value is an error)")
       .range(0.0, 1.0);
   s.optional<std::string>("stop_rule", "step_relative",
                           "implicit solve stop test: step_relative, or paper (ML91 eq. 5.2; over-cools short steps, see README)")
@@ -114,15 +117,23 @@ ParamSpec H2CoCooling::describe() {
   return s;
 }
 
+namespace {
+std::optional<double> given_value(const Params& p, const char* key) {
+  return p.has(key) ? std::optional<double>(p.get<double>(key)) : std::nullopt;
+}
+}  // namespace
+
 H2CoCooling::H2CoCooling(const Params& p, const RunContext& ctx)
-    : H2CoCooling(cooling_from(p), table_from(p), solver_from(p), p.get<double>("hydrogen_fraction"),
-                  p.get<double>("helium_fraction"), p.get<double>("dt_cooling_factor"), ctx.units,
-                  subcycling_from(p)) {}
+    : H2CoCooling(cooling_from(p), table_from(p), solver_from(p), given_value(p, "hydrogen_fraction"),
+                  given_value(p, "helium_fraction"), p.get<double>("dt_cooling_factor"), ctx.units,
+                  subcycling_from(p)) {
+  params_ = p;
+}
 
 H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
                          const cooling::CoolingTableOptions& table,
-                         const cooling::ImplicitEnergyOptions& solver, double hydrogen_fraction,
-                         double helium_fraction, double dt_cooling_factor, const UnitSystem& units,
+                         const cooling::ImplicitEnergyOptions& solver, std::optional<double> hydrogen_fraction,
+                         std::optional<double> helium_fraction, double dt_cooling_factor, const UnitSystem& units,
                          const cooling::SubcyclingOptions& subcycling)
     : table_(cooling, table),
       solver_(solver),
@@ -133,11 +144,25 @@ H2CoCooling::H2CoCooling(const cooling::CoolingOptions& cooling,
       units_(units) {
   if (!(units_.time_s > 0.0) || !(units_.density_g_cm3 > 0.0) || !(units_.specific_energy_erg_g > 0.0))
     throw Error("h2_co: the unit system is not initialised");
-  if (!(X_ > 0.0)) throw Error("h2_co: hydrogen_fraction must be > 0");
+  if (X_ && !(*X_ > 0.0)) throw Error("h2_co: hydrogen_fraction must be > 0");
+}
+
+void H2CoCooling::check_composition(const char* key, const std::optional<double>& given, double eos_value,
+                                    const char* what) const {
+  if (!given || std::abs(*given - eos_value) <= 1e-12) return;
+  std::ostringstream msg;
+  msg << *given << " differs from the EOS's " << what << " " << eos_value
+      << "; leave the key out to use the EOS's value (the cooling and the EOS must describe the same gas)";
+  if (params_.given(key)) params_.error(key, msg.str());
+  throw ConfigError(std::string("h2_co: ") + key + ": " + msg.str());
 }
 
 void H2CoCooling::setup(State& s) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
+  check_composition("hydrogen_fraction", X_, s.eos->hydrogen_fraction(), "hydrogen mass fraction X");
+  check_composition("helium_fraction", Y_, s.eos->helium_fraction(), "helium mass fraction Y");
+  if (!(hydrogen_fraction(*s.eos) > 0.0))
+    throw Error("h2_co: the EOS's hydrogen mass fraction is 0: there is no H2 to cool");
   s.declare_metric(metric_evals_mean, "mean evaluations of f per implicit (eq.-5.1-form) solve in the last step");
   s.declare_metric(metric_evals_max, "largest number of evaluations of f in one solve in the last step");
   s.declare_metric(metric_substeps_mean, "mean sub-steps per particle in the last step (1: no sub-cycling)");
@@ -149,10 +174,6 @@ void H2CoCooling::setup(State& s) {
                    "particle updates so far with a sub-step solve that ended on the floor, ceiling or iteration cap");
 }
 
-double H2CoCooling::dissociation_from_mu(double mu) const {
-  return std::clamp((2.0 / mu - 0.5 * Y_) / X_ - 1.0, 0.0, 1.0);
-}
-
 void H2CoCooling::energy_update(State& s, double dt) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
   const Eos& eos = *s.eos;
@@ -161,7 +182,7 @@ void H2CoCooling::energy_update(State& s, double dt) {
   const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
   const double t_unit = units_.time_s;
   const double dt_s = dt * t_unit;
-  const double nH_per_rho = X_ / constants::m_H;  // n_tot = rho X / m_H
+  const double nH_per_rho = hydrogen_fraction(eos) / constants::m_H;  // n_tot = rho X / m_H (ML91 sec. 4)
   long long evaluations = 0, substeps = 0, solves = 0, fallbacks = 0, unconverged = 0;
   int evaluations_max = 0, substeps_max = 0;
   double t_cool_min = std::numeric_limits<double>::infinity();
@@ -181,7 +202,7 @@ void H2CoCooling::energy_update(State& s, double dt) {
     step.heating = dt * p.dudt[i] * e_unit;  // dt Q_half, erg/g (held constant over sub-steps)
     auto u_of_T = [&](double T) { return eos.u_of_T(T, rho_code) * e_unit; };
     auto net_cooling = [&](double n_tot, double T) {
-      const double y = dissociation_from_mu(eos.mean_molecular_weight(T, rho_code));
+      const double y = eos.atomic_fraction(T, rho_code);  // n(H) = y n_tot (ML91 sec. 4), y of the EOS
       return table_.rates(n_tot, T, y).total;
     };
     const cooling::SubcycledEnergyResult r =
@@ -218,13 +239,13 @@ double H2CoCooling::minimum_cooling_time(const State& s) const {
   const Particles& p = s.particles;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
-  const double nH_per_rho = X_ / constants::m_H;
+  const double nH_per_rho = hydrogen_fraction(eos) / constants::m_H;
   double t_min = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : t_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
     const auto i = static_cast<std::size_t>(si);
     const double rho = p.rho[i] * rho_unit, T = p.T[i];
-    const double y = dissociation_from_mu(eos.mean_molecular_weight(T, p.rho[i]));
+    const double y = eos.atomic_fraction(T, p.rho[i]);
     const double net = table_.rates(rho * nH_per_rho, T, y).total;
     if (net != 0.0) t_min = std::min(t_min, rho * p.u[i] * e_unit / std::abs(net));
   }
@@ -234,8 +255,8 @@ double H2CoCooling::minimum_cooling_time(const State& s) const {
 double H2CoCooling::cooling_time(const State& s, double T, double rho, double u) const {
   if (!s.eos) return std::numeric_limits<double>::infinity();
   const double rho_cgs = rho * units_.density_g_cm3;
-  const double y = dissociation_from_mu(s.eos->mean_molecular_weight(T, rho));
-  const double net = table_.rates(rho_cgs * X_ / constants::m_H, T, y).total;
+  const double y = s.eos->atomic_fraction(T, rho);
+  const double net = table_.rates(rho_cgs * hydrogen_fraction(*s.eos) / constants::m_H, T, y).total;
   if (net == 0.0) return std::numeric_limits<double>::infinity();
   return rho_cgs * u * units_.specific_energy_erg_g / std::abs(net) / units_.time_s;
 }
@@ -260,17 +281,18 @@ std::vector<TableAxis> H2CoCooling::tabulate_axes() const {
 }
 
 Table H2CoCooling::tabulate(const std::vector<std::vector<double>>& axes) const {
-  // y from LTE dissociation (ML91 eq. 3.4) at rho = n_tot m_H / X, as the molecular EOS has it.
+  // No EOS here: y from LTE dissociation (ML91 eq. 3.4) at rho = n_tot m_H / X and u from eq. 3.1,
+  // as the molecular EOS has them, with the given fractions or ML91's.
   molecular::MolecularGasParams gas;
-  gas.X = X_;
-  gas.Y = Y_;
+  gas.X = X_.value_or(tabulate_hydrogen_fraction);
+  gas.Y = Y_.value_or(tabulate_helium_fraction);
   Table t;
   // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (molecular.md 2.7).
   t.columns = {"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2", "lambda_h2_h", "heating_cr", "t_cool",
                "y"};
   for (double n_tot : axes.at(0)) {
     for (double T : axes.at(1)) {
-      const double rho = n_tot * constants::m_H / X_;
+      const double rho = n_tot * constants::m_H / gas.X;
       const double y = molecular::dissociation_fraction(T, rho, gas);
       const cooling::CoolingRates r = table_.rates(n_tot, T, y);
       const double net = std::abs(r.total - r.heating_cr);

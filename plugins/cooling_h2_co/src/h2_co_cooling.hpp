@@ -4,6 +4,9 @@
 
 #include <cloudfall/params.hpp>
 #include <cloudfall/roles/cooling.hpp>
+#include <cloudfall/roles/eos.hpp>
+
+#include <optional>
 
 #include "h2_co_cooling_table.hpp"
 #include "implicit_energy.hpp"
@@ -15,10 +18,11 @@ class H2CoCooling final : public Cooling {
   static ParamSpec describe();
   H2CoCooling(const Params& p, const RunContext& ctx);
   H2CoCooling(const cooling::CoolingOptions& cooling, const cooling::CoolingTableOptions& table,
-              const cooling::ImplicitEnergyOptions& solver, double hydrogen_fraction,
-              double helium_fraction, double dt_cooling_factor, const UnitSystem& units,
+              const cooling::ImplicitEnergyOptions& solver, std::optional<double> hydrogen_fraction,
+              std::optional<double> helium_fraction, double dt_cooling_factor, const UnitSystem& units,
               const cooling::SubcyclingOptions& subcycling = {});
 
+  // Checks the given hydrogen_fraction / helium_fraction against the EOS's (a mismatch is an error).
   void setup(State& s) override;
   // TR-BDF2 (or eq.-5.1) sub-steps per particle (sub-cycled when dt > substep_cooling_times t_cool), OpenMP
   void energy_update(State& s, double dt) override;
@@ -30,6 +34,12 @@ class H2CoCooling final : public Cooling {
   Table tabulate(const std::vector<std::vector<double>>& axes) const override;
 
   const cooling::CoolingTable& table() const { return table_; }
+  // X for n_tot = rho X / m_H: the given hydrogen_fraction, else the EOS's (ML91 sec. 4)
+  double hydrogen_fraction(const Eos& eos) const { return X_ ? *X_ : eos.hydrogen_fraction(); }
+
+  // `cloudfall tabulate h2_co` has no EOS: unless given, X and Y are ML91 sec. 3's
+  static constexpr double tabulate_hydrogen_fraction = 0.75;
+  static constexpr double tabulate_helium_fraction = 0.25;
 
   // stats.csv columns, set at every energy_update
   static constexpr const char* metric_evals_mean = "cooling.evals_mean";
@@ -42,15 +52,17 @@ class H2CoCooling final : public Cooling {
   static constexpr const char* metric_unconverged = "cooling.unconverged";
 
  private:
-  // y from the EOS's mean molecular weight, inverting eq. 3.12: y = (2/mu - Y/2)/X - 1.
-  double dissociation_from_mu(double mu) const;
+  // Throws (at the key's line when it came from the run file) if a given fraction is not the EOS's.
+  void check_composition(const char* key, const std::optional<double>& given, double eos_value,
+                         const char* what) const;
   // min over particles of rho u / |Lambda - Gamma| [code time]
   double minimum_cooling_time(const State& s) const;
 
   cooling::CoolingTable table_;
   cooling::ImplicitEnergyOptions solver_;
   cooling::SubcyclingOptions subcycling_;
-  double X_, Y_;
+  std::optional<double> X_, Y_;  // given hydrogen_fraction / helium_fraction; unset: the EOS's
+  Params params_;                 // for the location of a given fraction in an error
   double dt_cooling_factor_;
   UnitSystem units_;
   long long updates_ = 0, solves_ = 0, evaluations_ = 0, unconverged_ = 0;

@@ -5,12 +5,13 @@
 #include <cloudfall/state.hpp>
 #include <cloudfall/units.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
+#include "eos_by_name.hpp"
 #include "h2_co_cooling.hpp"
-#include "molecular_eos.hpp"
 #include <cloudfall/testing.hpp>
 
 using namespace cloudfall;
@@ -21,10 +22,11 @@ namespace {
 using testing::cloud_units;
 RunContext context() { return testing::cloud_context(); }
 
-// N particles of the standard cloud at T0, with the run's molecular EOS.
+// N particles of the standard cloud at T0, with the run's EOS (the molecular one unless named).
 struct Cloud {
-  explicit Cloud(std::size_t n, double T0, double rho_cgs = 8.077e-23)
-      : eos(resolve_params(plugins::MolecularEos::describe()), context()) {
+  explicit Cloud(std::size_t n, double T0, double rho_cgs = 8.077e-23, const std::string& eos_name = "molecular",
+                 std::initializer_list<std::pair<std::string, ParamValue>> eos_params = {})
+      : made(eos_name, eos_params), eos(*made.eos) {
     s.units = cloud_units();
     s.eos = &eos;
     eos.declare_fields(s.particles);
@@ -40,7 +42,8 @@ struct Cloud {
     eos.initialise(s);
     s.u_start = p.u;
   }
-  plugins::MolecularEos eos;
+  cooling_test::EosByName made;
+  Eos& eos;
   State s;
 };
 
@@ -52,7 +55,11 @@ TEST_CASE("h2_co: every parameter has a doc and a default", "[cooling][plugin]")
   for (const ParamDef& d : spec.params()) {
     INFO(d.name);
     CHECK_FALSE(d.doc.empty());
-    CHECK(d.default_value.has_value());
+    // the two mass fractions default to the EOS's values (a composition query at setup)
+    if (d.name == "hydrogen_fraction" || d.name == "helium_fraction")
+      CHECK(d.doc.find("defaults to the EOS's") != std::string::npos);
+    else
+      CHECK(d.default_value.has_value());
   }
   CHECK(std::get<double>(*spec.find("co_abundance")->default_value) == 8.5e-5);
   CHECK(std::get<bool>(*spec.find("cosmic_rays")->default_value) == false);
@@ -190,4 +197,86 @@ TEST_CASE("h2_co: tabulate gives Lambda(n_tot, T) in cgs", "[cooling][plugin]") 
   CHECK(t.rows[0][2] == Approx(3.382e-26).epsilon(2e-4));  // molecular.md sec. 5
   CHECK(t.rows[3][2] == Approx(1.408e-24).epsilon(2e-4));
   CHECK(t.rows[0][7] == Approx(4.6e5).margin(0.05e5));  // t_cool at the initial state: molecular.md 4.2 quotes 4.6e5 yr
+}
+
+// --- the composition comes from the run's EOS (Eos role composition queries) ---
+
+namespace {
+// The net cooling rate with y from the molecular EOS's eq. 3.4 as the former inversion of mu gave it:
+// y = (2/mu - Y/2)/X - 1 (eq. 3.12 inverted) with the default X = 0.75, Y = 0.25.
+double y_from_mu(double mu) { return std::clamp((2.0 / mu - 0.125) / 0.75 - 1.0, 0.0, 1.0); }
+}  // namespace
+
+TEST_CASE("h2_co: y from the EOS's atomic_fraction equals the former inversion of mu (molecular, default X, Y)",
+          "[cooling][plugin][composition]") {
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  // from cold molecular gas through the dissociation front (y from 0 to ~1)
+  for (double rho_cgs : {8.077e-23, 1e-18, 1e-14}) {
+    Cloud c(1, 70.0, rho_cgs);
+    cooling.setup(c.s);
+    const double rho = c.s.particles.rho[0];
+    const double n_tot = rho_cgs * 0.75 / constants::m_H;
+    for (double T : {60.0, 300.0, 1000.0, 1400.0, 2000.0, 3000.0, 5000.0}) {
+      INFO("rho = " << rho_cgs << ", T = " << T);
+      const double y = c.eos.atomic_fraction(T, rho);
+      CHECK(y == Approx(y_from_mu(c.eos.mean_molecular_weight(T, rho))).margin(1e-12));
+      const double net = cooling.table().rates(n_tot, T, y_from_mu(c.eos.mean_molecular_weight(T, rho))).total;
+      const double u = c.eos.u_of_T(T, rho);
+      const double t_old = net == 0.0 ? INFINITY : rho_cgs * u * c.s.units.specific_energy_erg_g / std::abs(net) /
+                                                       c.s.units.time_s;
+      CHECK(cooling.cooling_time(c.s, T, rho, u) == Approx(t_old).epsilon(1e-10));
+    }
+  }
+}
+
+TEST_CASE("h2_co: X and Y default to the EOS's; n_tot follows the EOS's X", "[cooling][plugin][composition]") {
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  Cloud c70(1, 70.0, 8.077e-23, "molecular", {{"hydrogen_fraction", 0.7}, {"helium_fraction", 0.28}});
+  REQUIRE_NOTHROW(cooling.setup(c70.s));
+  CHECK(cooling.hydrogen_fraction(c70.eos) == 0.7);
+  const double rho = c70.s.particles.rho[0], u = c70.s.particles.u[0];
+  const double net = cooling.table().rates(8.077e-23 * 0.7 / constants::m_H, 70.0, 0.0).total;
+  CHECK(cooling.cooling_time(c70.s, 70.0, rho, u) * c70.s.units.time_s ==
+        Approx(8.077e-23 * u * c70.s.units.specific_energy_erg_g / net).epsilon(1e-12));
+  // the same values given explicitly are accepted
+  plugins::H2CoCooling same(
+      resolve_params(plugins::H2CoCooling::describe(), {{"hydrogen_fraction", 0.7}, {"helium_fraction", 0.28}}),
+      context());
+  CHECK_NOTHROW(same.setup(c70.s));
+}
+
+TEST_CASE("h2_co: a hydrogen or helium fraction given different from the EOS's is a located error",
+          "[cooling][plugin][composition]") {
+  Cloud c(1, 70.0);  // molecular, X = 0.75, Y = 0.25
+  Params p = resolve_params(plugins::H2CoCooling::describe());
+  p.set("hydrogen_fraction", 0.7, SourceLocation{"cloud.yaml", 12, 5, ""}, true);
+  plugins::H2CoCooling x(p, context());
+  try {
+    x.setup(c.s);
+    FAIL("a mismatched hydrogen_fraction was accepted");
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    CHECK_THAT(what, Catch::Matchers::StartsWith("cloud.yaml:12:5: h2_co.hydrogen_fraction: 0.7 differs from the "
+                                                 "EOS's hydrogen mass fraction X 0.75"));
+  }
+  Params q = resolve_params(plugins::H2CoCooling::describe());
+  q.set("helium_fraction", 0.2, SourceLocation{"cloud.yaml", 13, 5, ""}, true);
+  plugins::H2CoCooling y(q, context());
+  CHECK_THROWS_WITH(y.setup(c.s), Catch::Matchers::Contains("cloud.yaml:13:5: h2_co.helium_fraction: 0.2 differs"));
+}
+
+TEST_CASE("h2_co: with the isothermal or ideal-gas EOS the gas is molecular (y = 0)",
+          "[cooling][plugin][composition]") {
+  plugins::H2CoCooling cooling(resolve_params(plugins::H2CoCooling::describe()), context());
+  for (const char* name : {"isothermal", "ideal_gas"}) {
+    INFO(name);
+    Cloud c(1, 70.0, 8.077e-23, name);
+    REQUIRE_NOTHROW(cooling.setup(c.s));
+    const double rho = c.s.particles.rho[0], u = c.s.particles.u[0];
+    CHECK(c.eos.atomic_fraction(3000.0, rho) == 0.0);
+    // y = 0 at 3000 K (the molecular EOS would dissociate there): n(H) = 0, all hydrogen in H2
+    const double net = cooling.table().rates(8.077e-23 * 0.75 / constants::m_H, 3000.0, 0.0).total;
+    CHECK(cooling.cooling_time(c.s, 3000.0, rho, u) * c.s.units.time_s ==
+          Approx(8.077e-23 * u * c.s.units.specific_energy_erg_g / net).epsilon(1e-12));
+  }
 }

@@ -21,7 +21,7 @@ TEST_CASE("ideal_gas: pressure and sound speed and temperature", "[eos][ideal_ga
   p.resize(2);
   p.rho = {1.0, 2.0};
   p.u = {0.5, 0.1};  // code units (a Sod-like test)
-  IdealGasEos eos(1.4, 2.33, s.units);
+  IdealGasEos eos(1.4, 2.33, 0.75, 0.25, s.units);
   eos.initialise(s);
   eos.update(s);
   for (std::size_t i = 0; i < 2; ++i) {
@@ -42,7 +42,7 @@ TEST_CASE("ideal_gas: u from T where u is not given and u_of_T inverts T_of_u", 
   p.rho[0] = 1.0;
   p.T[0] = 70.0;
   p.u[0] = std::numeric_limits<double>::quiet_NaN();
-  IdealGasEos eos(5.0 / 3.0, 2.33, s.units);
+  IdealGasEos eos(5.0 / 3.0, 2.33, 0.75, 0.25, s.units);
   eos.initialise(s);
   // u = zeta T / (gamma - 1) = 1.5 zeta T for gamma = 5/3; zeta(70 K) = 0.0726 (physics.md sec. 6, 3 figures).
   CHECK(p.u[0] == Approx(1.5 * 0.0726).epsilon(1e-3));
@@ -58,10 +58,42 @@ TEST_CASE("ideal_gas: u from T where u is not given and u_of_T inverts T_of_u", 
 }
 
 TEST_CASE("ideal_gas: tabulate gives cgs values", "[eos][ideal_gas]") {
-  IdealGasEos eos(5.0 / 3.0, 2.33, cloud_units());
+  IdealGasEos eos(5.0 / 3.0, 2.33, 0.75, 0.25, cloud_units());
   const Table t = eos.tabulate({{1e-21}, {100.0}});
   REQUIRE(t.rows.size() == 1);
   const double u = 1.5 * constants::k_B * 100.0 / (2.33 * constants::m_H);
   CHECK(t.rows[0][2] == Approx(u).epsilon(1e-12));
   CHECK(t.rows[0][3] == Approx(1e-21 * u / 1.5).epsilon(1e-12));
+}
+
+TEST_CASE("ideal_gas: composition queries: molecular hydrogen with the parameters' X and Y, mu its own",
+          "[eos][ideal_gas][composition]") {
+  const ParamSpec spec = IdealGasEos::describe();
+  RunContext ctx;
+  ctx.units = cloud_units();
+  Params p(spec.name);
+  for (const ParamDef& d : spec.params())
+    if (d.default_value) p.set(d.name, *d.default_value, SourceLocation{}, false);
+  const IdealGasEos defaults(p, ctx);
+  CHECK(defaults.hydrogen_fraction() == 0.75);  // ML91 sec. 3's X and Y, as the molecular EOS
+  CHECK(defaults.helium_fraction() == 0.25);
+  CHECK(defaults.hydrogen_fraction() + defaults.helium_fraction() <= 1.0);
+  for (double T : {10.0, 70.0, 3000.0, 1e5}) {
+    CHECK(defaults.atomic_fraction(T, 1e-3) == 0.0);  // no dissociation in this EOS
+    CHECK(defaults.mean_molecular_weight(T, 1.0) == 2.33);  // the mu that sets P
+  }
+  p.set("hydrogen_fraction", 0.7, SourceLocation{}, true);
+  p.set("helium_fraction", 0.28, SourceLocation{}, true);
+  p.set("mu", 2.38, SourceLocation{}, true);
+  const IdealGasEos given(p, ctx);
+  CHECK(given.hydrogen_fraction() == 0.7);
+  CHECK(given.helium_fraction() == 0.28);
+  CHECK(given.mean_molecular_weight(70.0, 1.0) == 2.38);
+  p.set("helium_fraction", 0.31, SourceLocation{"run.yaml", 7, 3, ""}, true);
+  try {
+    IdealGasEos bad(p, ctx);
+    FAIL("X + Y > 1 was accepted");
+  } catch (const ConfigError& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::Contains("run.yaml:7:3") && Catch::Matchers::Contains("exceeds 1"));
+  }
 }

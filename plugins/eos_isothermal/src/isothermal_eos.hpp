@@ -14,14 +14,19 @@ class IsothermalEos final : public Eos {
   static ParamSpec describe();
   IsothermalEos(const Params& p, const RunContext& ctx);
   // temperature: one T for all particles [K], or none for each particle's initial T.
-  IsothermalEos(std::optional<double> temperature, double mu, const UnitSystem& units);
+  IsothermalEos(std::optional<double> temperature, double mu, double X, double Y, const UnitSystem& units);
 
   bool evolves_energy() const override { return false; }
   void initialise(State& s) override;
   void update(State& s) override;
   double u_of_T(double T, double rho) const override;
   double T_of_u(double u, double rho) const override;
+  // Composition: molecular hydrogen (y = 0) with the parameters X and Y; mu is the `mu` parameter
+  // (P = rho R0 T / mu), which may include heavier elements, so it is not recomputed from X and Y.
   double mean_molecular_weight(double, double) const override { return mu_; }
+  double hydrogen_fraction() const override { return X_; }
+  double helium_fraction() const override { return Y_; }
+  double atomic_fraction(double, double) const override { return 0.0; }
   std::vector<TableAxis> tabulate_axes() const override;
   Table tabulate(const std::vector<std::vector<double>>& axes) const override;
 
@@ -31,6 +36,7 @@ class IsothermalEos final : public Eos {
  private:
   std::optional<double> temperature_;
   double mu_;
+  double X_, Y_;  // hydrogen and helium mass fractions
   double zeta_;
   UnitSystem units_;
 };

@@ -30,7 +30,7 @@ void three_particles(State& s) {
 TEST_CASE("isothermal: sound speed and pressure in code units (ML91 eq. 9.2)", "[eos][isothermal]") {
   State s;
   three_particles(s);
-  IsothermalEos eos(std::nullopt, 2.33, s.units);
+  IsothermalEos eos(std::nullopt, 2.33, 0.75, 0.25, s.units);
   eos.initialise(s);
   eos.update(s);
   const Particles& p = s.particles;
@@ -53,7 +53,7 @@ TEST_CASE("isothermal: sound speed and pressure in code units (ML91 eq. 9.2)", "
 TEST_CASE("isothermal: a given temperature overrides the particles' own", "[eos][isothermal]") {
   State s;
   three_particles(s);
-  IsothermalEos eos(65.0, 2.33, s.units);
+  IsothermalEos eos(65.0, 2.33, 0.75, 0.25, s.units);
   eos.initialise(s);
   eos.update(s);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -71,7 +71,7 @@ TEST_CASE("isothermal: T from u where no temperature was given and u_of_T invert
   three_particles(s);
   s.particles.T[2] = std::numeric_limits<double>::quiet_NaN();
   s.particles.u[2] = 0.3;
-  IsothermalEos eos(std::nullopt, 2.33, s.units);
+  IsothermalEos eos(std::nullopt, 2.33, 0.75, 0.25, s.units);
   eos.initialise(s);
   CHECK(s.particles.u[2] == Approx(0.3).epsilon(1e-15));
   CHECK(eos.u_of_T(eos.T_of_u(0.3, 1.0), 1.0) == Approx(0.3).epsilon(1e-15));
@@ -83,11 +83,43 @@ TEST_CASE("isothermal: T from u where no temperature was given and u_of_T invert
 }
 
 TEST_CASE("isothermal: tabulate gives cgs values", "[eos][isothermal]") {
-  IsothermalEos eos(std::nullopt, 2.33, cloud_units());
+  IsothermalEos eos(std::nullopt, 2.33, 0.75, 0.25, cloud_units());
   const Table t = eos.tabulate({{1e-22, 1e-20}, {10.0, 70.0}});
   REQUIRE(t.rows.size() == 4);
   const auto& row = t.rows[1];  // rho = 1e-22, T = 70
   const double c2 = constants::k_B * 70.0 / (2.33 * constants::m_H);
   CHECK(row[3] == Approx(1e-22 * c2).epsilon(1e-12));  // P in dyn/cm^2
   CHECK(row[4] == Approx(std::sqrt(c2)).epsilon(1e-12));
+}
+
+TEST_CASE("isothermal: composition queries: molecular hydrogen with the parameters' X and Y, mu its own",
+          "[eos][isothermal][composition]") {
+  const ParamSpec spec = IsothermalEos::describe();
+  RunContext ctx;
+  ctx.units = cloud_units();
+  Params p(spec.name);
+  for (const ParamDef& d : spec.params())
+    if (d.default_value) p.set(d.name, *d.default_value, SourceLocation{}, false);
+  const IsothermalEos defaults(p, ctx);
+  CHECK(defaults.hydrogen_fraction() == 0.75);  // ML91 sec. 3's X and Y, as the molecular EOS
+  CHECK(defaults.helium_fraction() == 0.25);
+  CHECK(defaults.hydrogen_fraction() + defaults.helium_fraction() <= 1.0);
+  for (double T : {10.0, 70.0, 3000.0, 1e5}) {
+    CHECK(defaults.atomic_fraction(T, 1e-3) == 0.0);  // no dissociation in this EOS
+    CHECK(defaults.mean_molecular_weight(T, 1.0) == 2.33);  // the mu that sets P
+  }
+  p.set("hydrogen_fraction", 0.7, SourceLocation{}, true);
+  p.set("helium_fraction", 0.28, SourceLocation{}, true);
+  p.set("mu", 2.38, SourceLocation{}, true);
+  const IsothermalEos given(p, ctx);
+  CHECK(given.hydrogen_fraction() == 0.7);
+  CHECK(given.helium_fraction() == 0.28);
+  CHECK(given.mean_molecular_weight(70.0, 1.0) == 2.38);
+  p.set("helium_fraction", 0.31, SourceLocation{"run.yaml", 7, 3, ""}, true);
+  try {
+    IsothermalEos bad(p, ctx);
+    FAIL("X + Y > 1 was accepted");
+  } catch (const ConfigError& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::Contains("run.yaml:7:3") && Catch::Matchers::Contains("exceeds 1"));
+  }
 }

@@ -1,4 +1,9 @@
 // Role: equation of state. Temperature is a state variable; u(T, rho) may be non-linear (molecular gas).
+//
+// Besides P, c_s and T, the EOS is the run's one source of the gas composition: other modules (the
+// cooling's n_tot = rho X / m_H and its n(H) = y n_tot, n(H2) = (1 - y) n_tot / 2) ask it through
+// the composition queries below instead of keeping their own copy of X and Y or inverting mu.
+// Every EOS answers them; an EOS without dissociation reports molecular hydrogen (y = 0).
 #pragma once
 
 #include "cloudfall/module.hpp"
@@ -18,8 +23,18 @@ class CLOUDFALL_API Eos : public Module {
   // Specific energy (code units) of gas at T [K] and density rho (code units), and the inverse.
   virtual double u_of_T(double T, double rho) const = 0;
   virtual double T_of_u(double u, double rho) const = 0;
-  // Mean molecular weight at (T, rho).
+
+  // --- composition queries (thread-safe, cheap: callable per particle inside a plugin's loop) ---
+  // Mean molecular weight mu (in units of m_H) at (T [K], rho [code units]); for a H/H2/He gas
+  // 1/mu = X (1 + y)/2 + Y/4 (ML91 eq. 3.12), an EOS may also fix mu by a parameter.
   virtual double mean_molecular_weight(double T, double rho) const = 0;
+  // Hydrogen and helium mass fractions X and Y (ML91 sec. 3), constant over a run, 0 <= X, Y and
+  // X + Y <= 1 (the rest is metals, which carry no heat).
+  virtual double hydrogen_fraction() const = 0;
+  virtual double helium_fraction() const = 0;
+  // y(rho, T) = rho(H) / (rho X): the fraction of the hydrogen mass in atoms (ML91 eqs. 3.2-3.4),
+  // in [0, 1]; 0 for fully molecular gas. Arguments as for mean_molecular_weight: T [K], rho [code].
+  virtual double atomic_fraction(double T, double rho) const = 0;
 };
 
 }  // namespace cloudfall
