@@ -42,3 +42,6 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS "unit;cli")
 add_test(NAME cmake.plugin_folders_independent
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/plugin_folders_independent.cmake)
 set_tests_properties(cmake.plugin_folders_independent PROPERTIES LABELS "unit;cmake")
+add_test(NAME cli.module_links COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall>
+  -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_links -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/module_links.cmake)
+set_tests_properties(cli.module_links PROPERTIES LABELS "unit;cli")

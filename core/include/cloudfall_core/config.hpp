@@ -35,6 +35,8 @@ struct CLOUDFALL_API RunConfig {
   std::vector<ModuleSelection> modules;  // in role order; initial conditions in list order
   std::vector<std::string> plugin_path;  // from the YAML, made absolute relative to the file
   std::string resolved_yaml;             // every default filled in
+  // Named warnings found while resolving ("[fallback-mismatch] file:line:col: ..."), for the log.
+  std::vector<std::string> warnings;
   const ModuleSelection* find(Role r) const;
 };
 

@@ -115,7 +115,12 @@ void print_spec(std::ostream& os, const ParamSpec& spec, Role role) {
        << (d.unit.empty() || d.unit == "1" ? "" : " " + d.unit) << "\n"
        << "  " << std::string(w, ' ') << "  " << d.doc << "\n"
        << "  " << std::string(w, ' ') << "  allowed: " << d.allowed()
-       << (d.fallback.empty() ? "" : "; falls back to " + d.fallback) << "\n";
+       << (d.fallback.empty() ? "" : "; defaults to " + d.fallback + " when that module is present" +
+                                         (d.fallback_mismatch == FallbackMismatch::accept ? ""
+                                          : d.fallback_mismatch == FallbackMismatch::warn
+                                              ? " (a different value given: a warning)"
+                                              : " (a different value given: an error)"))
+       << "\n";
   }
   os << "\nYAML template:\n" << role_section(role) << ":\n  plugin: " << spec.name << "\n";
   for (const auto& d : spec.params()) {
@@ -181,6 +186,7 @@ int cmd_check(const std::vector<std::string>& args) {
   State state;
   core::initialise_state(modules, state, run.units, log);
   for (const auto& w : run.plugins->warnings()) std::cerr << "warning: " << w << "\n";
+  for (const auto& w : run.config.warnings) std::cerr << "warning: " << w << "\n";
   std::cerr << o.config_file << ": ok (" << run.config.modules.size() << " modules, " << state.particles.size()
             << " particles)\n";
   return 0;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -193,6 +194,8 @@ struct Resolver {
   const ConfigDocument::Impl& doc;
   std::vector<std::string> errors;
   std::map<std::string, std::pair<ParamValue, SourceLocation>> resolved;  // "run.seed" -> value (for fallbacks)
+  std::vector<std::string> warnings;
+  std::map<std::string, std::string> sections;  // resolved section label -> its spec's name ("hydro" -> "sph")
 
   void fail(const SourceLocation& l, const std::string& path, const std::string& msg) {
     std::string where = l.str();
@@ -358,13 +361,15 @@ struct Resolver {
       }
     }
     for (const auto& d : spec.params()) {
-      if (out.given(d.name)) continue;
-      if (!d.fallback.empty()) {
-        auto f = resolved.find(d.fallback);
-        if (f != resolved.end()) {
-          out.set(d.name, f->second.first, f->second.second, false);
-          continue;
-        }
+      std::optional<std::pair<ParamValue, SourceLocation>> inherited;
+      if (!d.fallback.empty()) inherited = fallback_value(node, spec, d, path, label);
+      if (out.given(d.name)) {
+        if (inherited) check_mismatch(d, label, out, *inherited);
+        continue;
+      }
+      if (inherited) {
+        out.set(d.name, inherited->first, inherited->second, false);
+        continue;
       }
       if (d.default_value) {
         SourceLocation l;
@@ -376,7 +381,98 @@ struct Resolver {
       }
     }
     for (const auto& k : out.keys()) resolved[label + "." + k] = {out.value(k), out.location(k)};
+    sections[label] = spec.name;
     return out;
+  }
+
+  // --- fallbacks: a parameter that defaults to another module's (or a core section's) value ---
+
+  // The value d defaults to, converted to d's type, or nothing when the section it names is absent
+  // (no such role in this run, or `plugin: none`): then d's own default applies. A fallback that
+  // cannot work in any run (unknown section, a list role, one resolved later, a missing key, another
+  // type) is the plugin's mistake, reported as an error of its spec whether or not d was given.
+  std::optional<std::pair<ParamValue, SourceLocation>> fallback_value(const YAML::Node& node, const ParamSpec& spec,
+                                                                     const ParamDef& d, const std::string& path,
+                                                                     const std::string& label) {
+    const std::string& target = d.fallback;
+    const std::string section = target.substr(0, target.find('.'));
+    const std::string own = label.substr(0, label.find('.'));
+    auto spec_error = [&](const std::string& why) {
+      fail(node ? doc.loc(node, path) : SourceLocation{doc.file, 0, 0, ""}, label + "." + d.name,
+           "plugin '" + spec.name + "' declares that this parameter defaults to " + target + ", but " + why +
+               " (an error in the plugin's describe())");
+      return std::nullopt;
+    };
+    std::vector<std::string> order;  // the order in which sections are resolved
+    for (const auto& k : top_level_keys())
+      if (k != "plugin_path") order.push_back(k);
+    const auto at = std::find(order.begin(), order.end(), section);
+    if (at == order.end()) {
+      std::string list;
+      for (const auto& k : order) list += (list.empty() ? "" : ", ") + k;
+      return spec_error("there is no section '" + section + "' (sections: " + list + ")");
+    }
+    for (Role r : kRoles)
+      if (role_section(r) == section && is_list_role(r))
+        return spec_error("'" + section + "' may hold several modules; a fallback names a single one");
+    const auto mine = std::find(order.begin(), order.end(), own);
+    if (mine != order.end() && at >= mine)
+      return spec_error("'" + section + "' is resolved after '" + own + "' (order: run, units, output, then the "
+                        "roles in the order initial_conditions, eos, hydro, gravity, cooling, integrator, "
+                        "diagnostics)");
+    const auto sec = sections.find(section);
+    if (sec == sections.end()) return std::nullopt;  // that role is absent in this run: d's own default
+    const auto f = resolved.find(target);
+    if (f == resolved.end())
+      return spec_error("'" + section + "'" + (sec->second == section ? "" : " (plugin '" + sec->second + "')") +
+                        " has no key '" + target.substr(section.size() + 1) + "'");
+    ParamValue v = f->second.first;
+    if (d.type == ParamType::Real && std::holds_alternative<long long>(v)) {
+      v = static_cast<double>(std::get<long long>(v));
+    } else if (d.type == ParamType::Integer && std::holds_alternative<double>(v) &&
+               std::floor(std::get<double>(v)) == std::get<double>(v)) {
+      v = static_cast<long long>(std::get<double>(v));
+    }
+    if (!same_type(d.type, v))
+      return spec_error(target + " is not " + std::string(to_string(d.type)) + " but " + format_value(v));
+    std::string err;
+    if (!check_range(d, v, &err)) {
+      fail(f->second.second, label + "." + d.name, "the value of " + target + " it defaults to is not allowed here: " +
+                                                      err + " (give " + label + "." + d.name + " explicitly)");
+      return std::nullopt;
+    }
+    return std::make_pair(v, f->second.second);
+  }
+
+  static bool same_type(ParamType t, const ParamValue& v) {
+    switch (t) {
+      case ParamType::Bool: return std::holds_alternative<bool>(v);
+      case ParamType::Integer: return std::holds_alternative<long long>(v);
+      case ParamType::Real: return std::holds_alternative<double>(v);
+      case ParamType::String: return std::holds_alternative<std::string>(v);
+      case ParamType::Vector3: return std::holds_alternative<Vec3>(v);
+      case ParamType::RealList: return std::holds_alternative<std::vector<double>>(v);
+      case ParamType::StringList: return std::holds_alternative<std::vector<std::string>>(v);
+    }
+    return false;
+  }
+
+  // d was given and differs from the value it defaults to: accepted, a named warning or an error.
+  void check_mismatch(const ParamDef& d, const std::string& label, const Params& out,
+                      const std::pair<ParamValue, SourceLocation>& inherited) {
+    if (d.fallback_mismatch == FallbackMismatch::accept) return;
+    const ParamValue& given = out.value(d.name);  // both are of d's type
+    if (given == inherited.first) return;
+    const std::string where = out.location(d.name).str();
+    const std::string from = inherited.second.str();
+    const std::string msg = label + "." + d.name + ": " + format_value(given) + " differs from " + d.fallback +
+                            " = " + format_value(inherited.first) + (from.empty() ? "" : " (" + from + ")") +
+                            ", which it defaults to; leave it out to follow " + d.fallback;
+    if (d.fallback_mismatch == FallbackMismatch::error) {
+      errors.push_back((where.empty() ? "" : where + ": ") + msg);
+    } else {
+      warnings.push_back("[fallback-mismatch] " + (where.empty() ? "" : where + ": ") + msg);
+    }
   }
 };
 
@@ -419,7 +515,7 @@ void emit_params(YAML::Emitter& e, const Params& p, const std::string* plugin) {
 
 RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
   const Impl& d = *impl_;
-  Resolver r{d, {}, {}};
+  Resolver r{d, {}, {}, {}, {}};
   RunConfig cfg;
   cfg.file = d.file;
   cfg.dir = d.dir;
@@ -497,6 +593,7 @@ RunConfig ConfigDocument::resolve(const SpecLookup& lookup) const {
     }
   }
 
+  cfg.warnings = r.warnings;
   if (!r.errors.empty()) {
     std::string all;
     for (const auto& e : r.errors) all += (all.empty() ? "" : "\n") + e;

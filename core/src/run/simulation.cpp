@@ -218,6 +218,7 @@ int Simulation::execute() {
   log_.info("cloudfall " CLOUDFALL_VERSION ": " + cfg.file + " -> " + dir_.string() + " (" +
             std::to_string(omp_get_max_threads()) + " threads)");
   for (const auto& w : run_.plugins->warnings()) log_.warn(w);
+  for (const auto& w : cfg.warnings) log_.warn(w);  // "[fallback-mismatch] ..."
   ms_ = create_modules(run_, log_);
 
   t0_ = std::chrono::steady_clock::now();

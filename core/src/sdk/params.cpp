@@ -93,7 +93,15 @@ ParamBuilder& ParamBuilder::min_exclusive(double v) { def().min = v; def().min_e
 ParamBuilder& ParamBuilder::max(double v) { def().max = v; return *this; }
 ParamBuilder& ParamBuilder::choices(std::vector<std::string> c) { def().choices = std::move(c); return *this; }
 ParamBuilder& ParamBuilder::unit(std::string u) { def().unit = std::move(u); return *this; }
-ParamBuilder& ParamBuilder::fallback(std::string key) { def().fallback = std::move(key); return *this; }
+ParamBuilder& ParamBuilder::fallback(std::string key, FallbackMismatch on_mismatch) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos)
+    throw Error(spec_->name + "." + def().name + ": fallback '" + key +
+                "' must name one key of another section, as section.key (e.g. hydro.neighbours)");
+  def().fallback = std::move(key);
+  def().fallback_mismatch = on_mismatch;
+  return *this;
+}
 
 ParamBuilder ParamSpec::add(ParamDef def) {
   for (auto& p : params_) {

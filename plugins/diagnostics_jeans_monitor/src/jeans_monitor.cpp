@@ -16,7 +16,10 @@ class JeansMonitor final : public Diagnostics {
   static ParamSpec describe() {
     ParamSpec s("jeans_monitor", "Jeans-mass resolution monitor (Bate & Burkert 1997) in stats.csv and the log");
     s.optional<double>("factor", 2.0, "resolved while M_J > factor * neighbours * m").min_exclusive(0.0);
-    s.optional<double>("neighbours", 50.0, "neighbours in one smoothing sphere (match the hydro's target)")
+    // a different value given explicitly is a named warning: only this diagnostic is affected
+    s.optional<double>("neighbours", 50.0,
+                       "neighbours in one smoothing sphere; defaults to hydro.neighbours (50 without a hydro)")
+        .fallback("hydro.neighbours", FallbackMismatch::warn)
         .min_exclusive(0.0);
     s.optional<long long>("interval_steps", 1, "steps between evaluations").min(1);
     return s;

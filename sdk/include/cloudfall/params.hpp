@@ -59,6 +59,11 @@ ParamValue to_param_value(const T& v) {
   else return ParamValue(std::string(v));
 }
 
+// What the config does when a parameter with a fallback is given and differs from the value it
+// defaults to: accept it (run.seed for an IC's seed), warn ("warning [fallback-mismatch]: ...", the
+// run goes on) or fail like any other config error.
+enum class FallbackMismatch { accept, warn, error };
+
 struct CLOUDFALL_API ParamDef {
   std::string name;
   ParamType type = ParamType::Real;
@@ -69,7 +74,11 @@ struct CLOUDFALL_API ParamDef {
   std::optional<double> min, max;  // inclusive bounds for Integer/Real (and each RealList item)
   bool min_exclusive = false;
   std::vector<std::string> choices;  // allowed values for String
-  std::string fallback;  // dotted key ("run.seed") whose value is used when this one is not given
+  // Dotted key ("run.seed", "hydro.neighbours") whose resolved value this one defaults to when it
+  // is not given: a core section, or a single-module role resolved before this one (role order);
+  // when that role is absent (or `none`), the parameter's own default applies.
+  std::string fallback;
+  FallbackMismatch fallback_mismatch = FallbackMismatch::accept;
   std::string allowed() const;  // human-readable: "a real number >= 0 (K)"
 };
 
@@ -85,7 +94,8 @@ class CLOUDFALL_API ParamBuilder {
   ParamBuilder& range(double lo, double hi) { return min(lo).max(hi); }
   ParamBuilder& choices(std::vector<std::string> c);
   ParamBuilder& unit(std::string u);
-  ParamBuilder& fallback(std::string key);
+  // Throws Error unless key is "section.key".
+  ParamBuilder& fallback(std::string key, FallbackMismatch on_mismatch = FallbackMismatch::accept);
 
  private:
   ParamDef& def();
