@@ -11,4 +11,4 @@ gravity: {plugin: multigrid, cells: 80000}
 integrator: {plugin: predictor_corrector}
 diagnostics:
   - {plugin: ml91_stability, gamma: 1.4, mu: 2.33}
-  - {plugin: jeans_monitor, neighbours: 50}
+  - {plugin: jeans_monitor}  # neighbours: hydro.neighbours
