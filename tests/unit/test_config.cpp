@@ -184,13 +184,13 @@ TEST_CASE("plugin: none switches a role off", "[config]") {
   // Switching a role off (often `--set cooling.plugin=none`) drops the section's other keys with a note.
   RunConfig off = resolve("cooling: {plugin: none, co_abundance: 1}\ninitial_conditions: {plugin: random_sphere, radius: 1}\n");
   CHECK(off.find("cooling") == nullptr);
-  REQUIRE(off.notes.size() == 1);
-  CHECK(off.notes[0].find("cooling: plugin: none switches the cooling role off; its other keys are ignored (co_abundance)") !=
+  REQUIRE(off.warnings.size() == 1);
+  CHECK(off.warnings[0].find("cooling: plugin: none switches the cooling role off; its other keys are ignored (co_abundance)") !=
         std::string::npos);
   RunConfig set_off = resolve("cooling: {plugin: h2_co, co_abundance: 1}\ninitial_conditions: {plugin: random_sphere, radius: 1}\n",
                               {parse_override("cooling.plugin=none")});
   CHECK(set_off.find("cooling") == nullptr);
-  CHECK(set_off.notes.size() == 1);
+  CHECK(set_off.warnings.size() == 1);
 }
 
 TEST_CASE("a list of initial conditions is applied in order", "[config]") {

@@ -36,7 +36,9 @@ struct CLOUDFALL_API RunConfig {
   std::vector<ModuleSelection> modules;  // in role order; initial conditions in list order
   std::vector<std::string> plugin_path;  // from the YAML, made absolute relative to the file
   std::string resolved_yaml;             // every default filled in
-  std::vector<std::string> notes;        // worth telling the user, not errors (a role switched off with keys)
+  // Warnings found while resolving, for the log: a role switched off with keys, a named
+  // "[fallback-mismatch] file:line:col: ..." (a parameter given unlike the module it defaults to).
+  std::vector<std::string> warnings;
   const ModuleSelection* find(const std::string& role) const;
 };
 
