@@ -13,6 +13,9 @@ class CLOUDFALL_API Cooling : public Module {
             true, 1, {}, &is_role_instance<Cooling>};
   }
   ~Cooling() override;
+  // Which instant: the energy update runs once per step, after the midpoint evaluation; the
+  // stats.csv row pairs the midpoint energies with e_rad at the same instant (half of this step's
+  // loss added), so e_tot + e_rad of one row is conserved. Metrics set here describe this step.
   // The implicit energy update over dt (eq. 5.1), called by the integrator's Driver::energy_update.
   // On entry: u_start[i] is u at the start of the step (its temperature is
   // s.eos->T_of_u(u_start[i], rho[i])), particles.dudt the explicit heating Q at the midpoint (the

@@ -18,6 +18,9 @@ class CLOUDFALL_API Eos : public Module {
             &is_role_instance<Eos>};
   }
   ~Eos() override;
+  // Which instant: an evaluation happens at t = 0 and at the predicted midpoint of every step
+  // (the predictor-corrector's), whose state the stats.csv row of that step reports (energies,
+  // rho_max, T range); s.time() is the start of the step during it, the row's `time` its end.
   void run_stage(Stage st, State& s) override;
   // False when u is not evolved but follows T (isothermal gas).
   virtual bool evolves_energy() const { return true; }

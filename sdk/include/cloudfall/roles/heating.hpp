@@ -15,6 +15,9 @@ class CLOUDFALL_API Heating : public Module {
             {Stage::Sources}, &is_role_instance<Heating>};
   }
   ~Heating() override;
+  // Which instant: an evaluation happens at t = 0 and at the predicted midpoint of every step
+  // (the predictor-corrector's), whose state the stats.csv row of that step reports (energies,
+  // rho_max, T range); s.time() is the start of the step during it, the row's `time` its end.
   // Stage::Sources, the last of each evaluation: add the specific heating rate Gamma (code units of
   // energy per mass per time, >= 0 or < 0 for a loss treated explicitly) of every gas particle to
   // particles.dudt, at the evaluation's rho, u and T. Like the SPH term Q of ML91 eq. 5.1 the sum

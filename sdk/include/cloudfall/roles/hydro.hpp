@@ -13,6 +13,9 @@ class CLOUDFALL_API Hydro : public Module {
             {Stage::Density, Stage::Forces}, &is_role_instance<Hydro>};
   }
   ~Hydro() override;
+  // Which instant: an evaluation happens at t = 0 and at the predicted midpoint of every step
+  // (the predictor-corrector's), whose state the stats.csv row of that step reports (energies,
+  // rho_max, T range); s.time() is the start of the step during it, the row's `time` its end.
   // Stage::Density: density (and smoothing lengths) of the gas at the current positions.
   virtual void density(State& s) = 0;
   // Stage::Forces (after the EOS has set P and c_s from this density): adds the hydrodynamic

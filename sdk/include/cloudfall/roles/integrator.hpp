@@ -49,6 +49,9 @@ class CLOUDFALL_API Integrator : public Module {
             {}, &is_role_instance<Integrator>};
   }
   ~Integrator() override;
+  // Which instant: step() runs the whole step; the stats.csv row written after it takes its
+  // energies and momenta from diagnostic_view() (the midpoint, for the predictor-corrector) and its
+  // `time` from the end of the step.
   // Advance every particle of every type (particles.massive_sets()) by dt. On entry the
   // derivatives (a, dudt) of the current state are known. On exit time is not yet advanced (the
   // core adds dt); diagnostic_view() describes a consistent instant of the step just taken.
