@@ -11,9 +11,10 @@
 #   lands in the build's lib/cloudfall/plugins/ and is installed beside the host's own plugins;
 #   out of tree in the current build folder. OUTPUT_DIRECTORY overrides both.
 #
-# cloudfall_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...] [LABELS <label>...])
+# cloudfall_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...] [LABELS <label>...] [PLUGINS <target>...])
 #   A Catch2 2.x test executable (a main is provided) linked to the SDK and registered with CTest,
-#   one test per TEST_CASE (catch_discover_tests). Defines CLOUDFALL_SOURCE_DIR and
+#   one test per TEST_CASE (catch_discover_tests). PLUGINS: plugin targets the test loads by name
+#   (in the cloudfall tree they are built first). Defines CLOUDFALL_SOURCE_DIR and
 #   CLOUDFALL_BINARY_DIR (the project's). Call enable_testing() (or include(CTest)) in the
 #   top-level CMakeLists.txt first, so that ctest finds the tests. Does nothing when CLOUDFALL_BUILD_TESTS is OFF; out of
 #   tree, needs Catch2 (Debian package catch2) and skips the test with a warning without it.
@@ -92,7 +93,7 @@ function(_cloudfall_catch_main out)
 endfunction()
 
 function(cloudfall_add_test name)
-  cmake_parse_arguments(CFT "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(CFT "" "" "SOURCES;LIBRARIES;LABELS;PLUGINS" ${ARGN})
   if(DEFINED CLOUDFALL_BUILD_TESTS AND NOT CLOUDFALL_BUILD_TESTS)
     return()
   endif()
@@ -111,6 +112,9 @@ function(cloudfall_add_test name)
   endif()
   _cloudfall_catch_main(_main)
   add_executable(${name} ${CFT_SOURCES})
+  foreach(_plugin ${CFT_PLUGINS})  # the cloudfall tree builds these plugins before the test
+    set_property(GLOBAL APPEND PROPERTY CLOUDFALL_TEST_PLUGINS "${name}|${_plugin}")
+  endforeach()
   if(TARGET cloudfall_core)
     target_link_libraries(${name} PRIVATE ${_main} cloudfall_core ${CFT_LIBRARIES})
   else()

@@ -46,7 +46,7 @@ int cmd_check(const Options& o) {
   State state;
   core::initialise_state(modules, state, run.units, log);
   for (const auto& w : run.plugins->warnings()) std::cerr << "warning: " << w << "\n";
-  for (const auto& n : run.config.notes) std::cerr << "warning: " << n << "\n";
+  for (const auto& w : run.config.warnings) std::cerr << "warning: " << w << "\n";
   std::cerr << opts.config_file << ": ok (" << run.config.modules.size() << " modules, " << state.particles.size()
             << " particles)\n";
   return 0;

@@ -22,7 +22,12 @@ void describe_plugin(std::ostream& os, const ParamSpec& spec, const std::string&
        << (d.unit.empty() || d.unit == "1" ? "" : " " + d.unit) << "\n"
        << "  " << std::string(w, ' ') << "  " << d.doc << "\n"
        << "  " << std::string(w, ' ') << "  allowed: " << d.allowed()
-       << (d.fallback.empty() ? "" : "; defaults to " + d.fallback + " when that is set") << "\n";
+       << (d.fallback.empty() ? "" : "; defaults to " + d.fallback + " when that module is present" +
+                                         (d.fallback_mismatch == FallbackMismatch::accept ? ""
+                                          : d.fallback_mismatch == FallbackMismatch::warn
+                                              ? " (a different value given: a warning)"
+                                              : " (a different value given: an error)"))
+       << "\n";
   }
   if (!spec.rules().empty()) {
     os << "\nrules:\n";

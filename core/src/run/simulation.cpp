@@ -208,7 +208,7 @@ int Simulation::execute() {
   log_.info("cloudfall " CLOUDFALL_VERSION ": " + cfg.file + " -> " + dir_.string() + " (" +
             std::to_string(omp_get_max_threads()) + " threads)");
   for (const auto& w : run_.plugins->warnings()) log_.warn(w);
-  for (const auto& n : cfg.notes) log_.warn(n);
+  for (const auto& w : cfg.warnings) log_.warn(w);  // switched-off roles' keys, "[fallback-mismatch] ..."
   ms_ = create_modules(run_, log_);
   integrator_ = ms_.first<Integrator>();
   StateControl::set_output_dir(s_, dir_.string());
