@@ -4,6 +4,9 @@
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/integrator.hpp>
 
+#include <array>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace cloudfall::plugins {
@@ -79,9 +82,33 @@ class PredictorCorrector final : public Integrator {
 
   double dt_factor() const override { return scale_; }
 
+  // Checkpoints: the midpoint arrays behind diagnostic_view(), which the stats.csv row and the
+  // progress line of the step just taken read (empty before the first step). v0x_, v0y_, v0z_ are
+  // scratch, overwritten at the start of every step before they are read: not saved.
+  void save_state(ModuleState& st) const override {
+    for (const auto& [key, v] : midpoint_arrays(*this)) st.put(key, *v);
+  }
+  void restore_state(const ModuleState& st) override {
+    for (const auto& [key, v] : midpoint_arrays(*this)) *v = st.reals(key);
+  }
+
  private:
   void resize(std::size_t n) {
     for (auto* v : {&v0x_, &v0y_, &v0z_, &xm_, &ym_, &zm_, &vmx_, &vmy_, &vmz_, &um_}) v->resize(n);
+  }
+  template <class Self>  // Self: PredictorCorrector or const PredictorCorrector
+  using MidpointArrays = std::array<
+      std::pair<const char*, std::conditional_t<std::is_const_v<Self>, const std::vector<double>*, std::vector<double>*>>,
+      7>;
+  template <class Self>
+  static MidpointArrays<Self> midpoint_arrays(Self& self) {
+    return MidpointArrays<Self>{{{"midpoint_x", &self.xm_},
+                                 {"midpoint_y", &self.ym_},
+                                 {"midpoint_z", &self.zm_},
+                                 {"mean_vx", &self.vmx_},
+                                 {"mean_vy", &self.vmy_},
+                                 {"mean_vz", &self.vmz_},
+                                 {"mean_u", &self.um_}}};
   }
   double scale_;
   std::vector<double> v0x_, v0y_, v0z_, xm_, ym_, zm_, vmx_, vmy_, vmz_, um_;
