@@ -10,6 +10,7 @@
 #include <cloudfall/neighbours.hpp>
 #include <cloudfall/state.hpp>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "kernel.hpp"
@@ -45,6 +46,15 @@ class Solver {
   const std::vector<double>& sorted_omega() const { return omega_; }
   // Bytes held by the solver's scratch (cell list included).
   std::size_t bytes() const;
+
+  // What carries over from one step to the next (checkpoints): the global h, the next global-mode
+  // search's first guess (it sets the cell size, hence the order of the density sums), and
+  // max_j |mu_ij| of the last forces(), which dt_limit() reads before the next density().
+  const std::vector<double>& last_mu_max() const { return mu_max_; }
+  void restore_carried(double h_global, std::vector<double> mu_max) {
+    h_global_ = h_global;
+    mu_max_ = std::move(mu_max);
+  }
 
  private:
   // smoothing.cpp

@@ -71,6 +71,14 @@ class SphHydro final : public Hydro {
   void forces(State& s) override { solver_.forces(s); }
   double dt_limit(const State& s) const override { return solver_.dt_limit(s); }
 
+  // Checkpoints (solver.hpp restore_carried). The cell list and the sorted arrays are rebuilt by
+  // every density() from the positions alone: not saved. Adaptive h_i live in particles.h.
+  void save_state(ModuleState& st) const override {
+    st.put("h_global", solver_.global_h());
+    st.put("mu_max", solver_.last_mu_max());
+  }
+  void restore_state(const ModuleState& st) override { solver_.restore_carried(st.real("h_global"), st.reals("mu_max")); }
+
  private:
   static sph::Settings settings_from(const Params& p) {
     sph::Settings s;
