@@ -95,4 +95,20 @@ double DirectGravity::dt_limit(const State& s) const {
   return dt;
 }
 
+// Checkpoints: the softening lengths and the gravitational accelerations of the last evaluation,
+// which dt_limit reads at the start of the next step (with dt_factor). phi_ is scratch.
+void DirectGravity::save_state(ModuleState& record) const {
+  record.put("eps", eps_);
+  record.put("gx", gx_);
+  record.put("gy", gy_);
+  record.put("gz", gz_);
+}
+
+void DirectGravity::restore_state(const ModuleState& record) {
+  eps_ = record.reals("eps");
+  gx_ = record.reals("gx");
+  gy_ = record.reals("gy");
+  gz_ = record.reals("gz");
+}
+
 }  // namespace cloudfall::plugins

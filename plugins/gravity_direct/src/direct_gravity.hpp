@@ -18,6 +18,8 @@ class DirectGravity final : public Gravity {
   void setup(State& state) override;
   void accelerations(State& state) override;
   double dt_limit(const State& state) const override;
+  void save_state(ModuleState& record) const override;
+  void restore_state(const ModuleState& record) override;
 
   direct_gravity::SofteningMode mode() const { return mode_; }
 
