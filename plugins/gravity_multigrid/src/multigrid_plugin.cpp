@@ -2,9 +2,11 @@
 
 #include <cloudfall/errors.hpp>
 
+#include <array>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace cloudfall::plugins {
 
@@ -203,6 +205,78 @@ void MultigridGravityModule::finish(State& s) {
               " s per solve; last grid " + std::to_string(last_.nx) + "x" + std::to_string(last_.ny) + "x" +
               std::to_string(last_.nz) + ", H = " + fmt("%.4g", last_.H) +
               (unconverged_ ? ", " + std::to_string(unconverged_) + " unconverged solves" : std::string()));
+}
+
+namespace {
+
+// The fields of the last solve's statistics, by name, for the checkpoint record.
+template <class Stats>
+auto solve_integers(Stats& st) {
+  return std::array<std::pair<const char*, decltype(&st.fine_cells)>, 2>{{{"last.fine_cells", &st.fine_cells},
+                                                                          {"last.coarse_cells", &st.coarse_cells}}};
+}
+template <class Stats>
+auto solve_ints(Stats& st) {
+  return std::array<std::pair<const char*, decltype(&st.nx)>, 6>{{{"last.coarse_cycles", &st.coarse_cycles},
+                                                                   {"last.fine_cycles", &st.fine_cycles},
+                                                                   {"last.nx", &st.nx},
+                                                                   {"last.ny", &st.ny},
+                                                                   {"last.nz", &st.nz},
+                                                                   {"last.coarse_n", &st.coarse_n}}};
+}
+template <class Stats>
+auto solve_reals(Stats& st) {
+  return std::array<std::pair<const char*, decltype(&st.H)>, 18>{{{"last.coarse_work", &st.coarse_work},
+                                                                   {"last.fine_work", &st.fine_work},
+                                                                   {"last.work_fine_sweeps", &st.work_fine_sweeps},
+                                                                   {"last.coarse_change", &st.coarse_change},
+                                                                   {"last.fine_change", &st.fine_change},
+                                                                   {"last.H", &st.H},
+                                                                   {"last.x0", &st.x0},
+                                                                   {"last.y0", &st.y0},
+                                                                   {"last.z0", &st.z0},
+                                                                   {"last.cx0", &st.cx0},
+                                                                   {"last.cy0", &st.cy0},
+                                                                   {"last.cz0", &st.cz0},
+                                                                   {"wall_clock.last_t_setup", &st.t_setup},
+                                                                   {"wall_clock.last_t_coarse", &st.t_coarse},
+                                                                   {"wall_clock.last_t_fine", &st.t_fine},
+                                                                   {"wall_clock.last_t_forces", &st.t_forces},
+                                                                   {"wall_clock.last_t_direct", &st.t_direct},
+                                                                   {"wall_clock.last_t_total", &st.t_total}}};
+}
+
+}  // namespace
+
+// Checkpoints: the run's solve counters and sums (finish's summary, the cap on convergence
+// warnings) and the last solve's statistics with both boxes' geometry (last_stats()); timings
+// are named wall_clock.* (docs/design.md). Nothing here feeds the next solve: each solve places
+// both boxes afresh around the particles and starts from zero (full multigrid on the coarse cube,
+// its interpolation on the fine box), so no grid or previous solution needs saving.
+void MultigridGravityModule::save_state(ModuleState& record) const {
+  record.put("solves", solves_);
+  record.put("unconverged", unconverged_);
+  record.put("sum_work", sum_work_);
+  record.put("wall_clock.sum_time", sum_time_);
+  record.put("sum_cycles", sum_cycles_);
+  for (const auto& [key, v] : solve_integers(last_)) record.put(key, *v);
+  for (const auto& [key, v] : solve_ints(last_)) record.put(key, *v);
+  for (const auto& [key, v] : solve_reals(last_)) record.put(key, *v);
+  record.put("last.converged", last_.converged);
+  record.put("last.outliers", static_cast<long long>(last_.outliers));
+}
+
+void MultigridGravityModule::restore_state(const ModuleState& record) {
+  solves_ = record.integer("solves");
+  unconverged_ = record.integer("unconverged");
+  sum_work_ = record.real("sum_work");
+  sum_time_ = record.real("wall_clock.sum_time");
+  sum_cycles_ = record.real("sum_cycles");
+  for (const auto& [key, v] : solve_integers(last_)) *v = record.integer(key);
+  for (const auto& [key, v] : solve_ints(last_)) *v = static_cast<int>(record.integer(key));
+  for (const auto& [key, v] : solve_reals(last_)) *v = record.real(key);
+  last_.converged = record.flag("last.converged");
+  last_.outliers = static_cast<std::size_t>(record.integer("last.outliers"));
 }
 
 }  // namespace cloudfall::plugins

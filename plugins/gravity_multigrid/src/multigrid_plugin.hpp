@@ -20,6 +20,8 @@ class MultigridGravityModule final : public Gravity {
   void setup(State& state) override;
   void accelerations(State& state) override;
   void finish(State& state) override;
+  void save_state(ModuleState& record) const override;
+  void restore_state(const ModuleState& record) override;
 
   const mg::Settings& settings() const { return gravity_.settings(); }
   const mg::SolveStats& last_stats() const { return last_; }
