@@ -255,6 +255,23 @@ void H2CoCooling::finish(State& s) {
   (unconverged_ > 0 ? s.log->warn(msg.str()) : s.log->info(msg.str()));
 }
 
+// Checkpoints: the run's counters (the cumulative cooling.unconverged column and finish's
+// summary). The solve itself keeps nothing between steps: each starts from u_start and its
+// temperature given by the EOS, and uses no random numbers.
+void H2CoCooling::save_state(ModuleState& record) const {
+  record.put("updates", updates_);
+  record.put("solves", solves_);
+  record.put("evaluations", evaluations_);
+  record.put("unconverged", unconverged_);
+}
+
+void H2CoCooling::restore_state(const ModuleState& record) {
+  updates_ = record.integer("updates");
+  solves_ = record.integer("solves");
+  evaluations_ = record.integer("evaluations");
+  unconverged_ = record.integer("unconverged");
+}
+
 std::vector<TableAxis> H2CoCooling::tabulate_axes() const {
   return {{"n", "cm^-3", "n_tot = n(H) + 2 n(H2)"}, {"T", "K", "temperature"}};
 }

@@ -26,6 +26,8 @@ class H2CoCooling final : public Cooling {
   // rho u / |Lambda - Gamma| at (T, rho, u) [code units], y from the run's EOS (Cooling role)
   double cooling_time(const State& s, double T, double rho, double u) const override;
   void finish(State& s) override;
+  void save_state(ModuleState& record) const override;
+  void restore_state(const ModuleState& record) override;
   std::vector<TableAxis> tabulate_axes() const override;
   Table tabulate(const std::vector<std::vector<double>>& axes) const override;
 
