@@ -135,6 +135,17 @@ void MolecularEos::finish(State& s) {
   }
 }
 
+// Checkpoints: the count of clamped evaluations (the cumulative eos.out_of_table column and
+// finish's warning). The table is built from the parameters alone; the inversion's first guess
+// is the particle's last T, which lives in particles.T.
+void MolecularEos::save_state(ModuleState& record) const {
+  record.put("out_of_range", static_cast<long long>(table_->out_of_range_count()));
+}
+
+void MolecularEos::restore_state(const ModuleState& record) {
+  table_->set_out_of_range_count(static_cast<std::uint64_t>(record.integer("out_of_range")));
+}
+
 std::vector<TableAxis> MolecularEos::tabulate_axes() const {
   return {{"rho", "g/cm^3", "gas density"}, {"T", "K", "temperature"}};
 }

@@ -23,6 +23,8 @@ class MolecularEos final : public Eos {
   void initialise(State& s) override;
   void update(State& s) override;
   void finish(State& s) override;
+  void save_state(ModuleState& record) const override;
+  void restore_state(const ModuleState& record) override;
   double u_of_T(double T, double rho) const override;
   double T_of_u(double u, double rho) const override;
   double mean_molecular_weight(double T, double rho) const override;

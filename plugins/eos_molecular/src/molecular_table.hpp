@@ -63,6 +63,7 @@ public:
 
   std::uint64_t out_of_range_count() const { return out_of_range_.load(std::memory_order_relaxed); }
   void reset_out_of_range_count() { out_of_range_.store(0, std::memory_order_relaxed); }
+  void set_out_of_range_count(std::uint64_t count) { out_of_range_.store(count, std::memory_order_relaxed); }
 
 private:
   struct EnergyAndSlope {
