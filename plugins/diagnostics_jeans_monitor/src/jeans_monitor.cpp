@@ -72,6 +72,19 @@ class JeansMonitor final : public Diagnostics {
     s.log->info(b);
   }
 
+  // Checkpoints: the run's smallest ratio and when it first fell below 1 (finish's summary, the
+  // one warning). The cadence follows the core's step count; no counter of its own.
+  void save_state(ModuleState& record) const override {
+    record.put("min_ratio", min_ratio_);
+    record.put("first_time", first_time_);
+    record.put("warned", warned_);
+  }
+  void restore_state(const ModuleState& record) override {
+    min_ratio_ = record.real("min_ratio");
+    first_time_ = record.real("first_time");
+    warned_ = record.flag("warned");
+  }
+
  private:
   double evaluate(const State& s, double* unresolved_fraction) const {
     const Particles& p = s.particles;
