@@ -1,6 +1,7 @@
 // Example plugin: the gravity of a fixed point mass (Plummer-softened) at a given position.
 // It shows everything a plugin needs: a role class, declared parameters, OpenMP over the
-// particle arrays, a time-step limit, a metric in stats.csv, and the registration macro.
+// particle arrays, a time-step limit, a metric in stats.csv, the state it keeps between steps
+// (for checkpoints), and the registration macro.
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/gravity.hpp>
 
@@ -54,6 +55,11 @@ class PointMass final : public cloudfall::Gravity {
     if (!(a_max_ > 0)) return std::numeric_limits<double>::infinity();
     return factor_ * std::sqrt(std::sqrt(eps2_) / a_max_);
   }
+
+  // What the module carries from one step to the next, for checkpoints: the next step's limit
+  // depends on the last |a|, so a resumed run needs it to continue bit-identically.
+  void save_state(cloudfall::ModuleState& record) const override { record.put("a_max", a_max_); }
+  void restore_state(const cloudfall::ModuleState& record) override { a_max_ = record.real("a_max"); }
 
  private:
   double mass_, eps2_;
