@@ -11,3 +11,13 @@ cloudfall_add_test(test_validation_evrard SOURCES test_evrard.cpp validation_sup
 target_include_directories(test_validation_evrard PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 cloudfall_add_test(test_validation_paper SOURCES test_paper_direction.cpp validation_support.cpp LABELS validation)
 target_include_directories(test_validation_paper PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+
+# Every shipped module round-trips its state between steps exactly (issue 9 item 5): a few steps
+# with the core's driver, save, resume into fresh modules, two more steps, bit for bit. The SDK's
+# point_mass example is built beside it so that the example's save/restore is checked too.
+cloudfall_add_plugin(cf_gravity_point_mass SOURCES ${PROJECT_SOURCE_DIR}/sdk/examples/point_mass/src/point_mass.cpp
+  OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/sdk_example_plugins NO_INSTALL)
+cloudfall_add_test(test_module_state
+  SOURCES test_module_state.cpp module_state_support.cpp ${PROJECT_SOURCE_DIR}/core/src/run/core_driver.cpp)
+target_include_directories(test_module_state PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_SOURCE_DIR}/core/src/run)
+add_dependencies(test_module_state cf_gravity_point_mass)

@@ -1,0 +1,218 @@
+// Every shipped module round-trips what it carries between steps (issue 9 item 5; docs/design.md
+// "Module state for checkpoints"). For each run below: take a few steps with the core's driver,
+// save every module's record, build a second module set as a resume would (fresh modules, their
+// fields declared, the particles copied, setup, restore_state), require that the second set saves
+// the same records bit for bit, then take two more steps with both sets and require identical
+// particles, time steps, metrics and records (wall-clock values aside).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cloudfall/roles.hpp"
+#include "cloudfall_core/simulation.hpp"
+#include "core_driver.hpp"
+#include "module_state_support.hpp"
+
+using namespace cloudfall;
+using namespace cloudfall::core;
+using namespace module_state_test;
+
+namespace {
+
+const std::string kWork = std::string(CLOUDFALL_BINARY_DIR) + "/tests/module_state";
+// The SDK's point_mass example, built into its own folder (tests/validation/CMakeLists.txt).
+const std::string kExamplePlugins = std::string(CLOUDFALL_BINARY_DIR) + "/tests/sdk_example_plugins";
+
+class QuietLog final : public Log {
+ public:
+  void info(const std::string&) override {}
+  void warn(const std::string&) override {}
+};
+
+PreparedRun prepare(const std::string& name, const std::string& yaml) {
+  std::filesystem::create_directories(kWork);
+  const std::string file = kWork + "/" + name + ".yaml";
+  std::ofstream(file) << yaml;
+  RunOptions o;
+  o.config_file = file;
+  o.output_dir = kWork + "/" + name;
+  o.plugin_dirs = {kExamplePlugins};
+  return prepare_run(o);
+}
+
+// One step as the core's run loop takes it (core/src/run/simulation.cpp): the modules' limit times
+// the integrator's factor, capped by run.dt_max; the integrator's step; time and step advanced;
+// every diagnostic. Returns dt.
+double advance(ModuleSet& ms, State& s, double dt_max, const std::string& dir) {
+  CoreDriver driver(ms);
+  double dt = driver.dt_limit(s, nullptr) * ms.integrator->dt_factor();
+  dt = std::min(dt, dt_max);
+  REQUIRE(std::isfinite(dt));
+  s.dt = dt;
+  ms.integrator->step(s, driver, dt);
+  s.time += dt;
+  ++s.step;
+  for (auto& d : ms.diagnostics) d->analyse(s, dir);
+  return dt;
+}
+
+Records save_all(const ModuleSet& ms) {
+  Records r;
+  for (const auto& [name, mod] : ms.all()) {
+    r.emplace_back(name, ModuleState());
+    mod->save_state(r.back().second);
+  }
+  return r;
+}
+
+// A resume's order (initialise_state's, with the checkpoint's particles in place of the initial
+// conditions and restore_state in place of the first evaluation), then the core's own bookkeeping.
+void resume(ModuleSet& ms, State& s, const State& from, const Records& records, const UnitSystem& units, Log& log) {
+  s.units = units;
+  s.log = &log;
+  for (const auto& [name, mod] : ms.all()) mod->declare_fields(s.particles);
+  copy_particles(from.particles, s.particles);
+  s.eos = ms.eos.get();
+  s.cooling = ms.cooling.empty() ? nullptr : ms.cooling.front().get();
+  for (const auto& [name, mod] : ms.all()) mod->setup(s);
+  const auto mods = ms.all();
+  REQUIRE(mods.size() == records.size());
+  for (std::size_t k = 0; k < mods.size(); ++k) {
+    REQUIRE(mods[k].first == records[k].first);
+    mods[k].second->restore_state(records[k].second);
+  }
+  s.time = from.time;
+  s.dt = from.dt;
+  s.step = from.step;
+  s.e_rad = from.e_rad;
+  s.e_rad_last_step = from.e_rad_last_step;
+  REQUIRE(s.metric_names() == from.metric_names());
+  for (const auto& m : from.metric_names()) s.set_metric(m, from.metric(m));
+}
+
+// Saves after `steps`, resumes, continues both for `more` steps; `stateful`: the modules whose
+// record must not be empty (each keeps something between steps).
+void check_round_trip(const std::string& name, const std::string& yaml, const std::set<std::string>& stateful,
+                      int steps = 3, int more = 2) {
+  QuietLog log;
+  PreparedRun run = prepare(name, yaml);
+  const double dt_max = run.config.run.get<double>("dt_max");
+  const std::string dir = kWork + "/" + name;
+  std::filesystem::create_directories(dir);
+
+  ModuleSet a = create_modules(run, log);
+  auto sa = std::make_unique<State>();
+  initialise_state(a, *sa, run.units, log);
+  for (int k = 0; k < steps; ++k) advance(a, *sa, dt_max, dir);
+
+  const Records saved = save_all(a);
+  for (const auto& [module, record] : saved) {
+    INFO("module " << module);
+    CHECK(record.empty() == (stateful.count(module) == 0));
+  }
+
+  ModuleSet b = create_modules(run, log);
+  auto sb = std::make_unique<State>();
+  resume(b, *sb, *sa, saved, run.units, log);
+  const Records again = save_all(b);
+  REQUIRE(again.size() == saved.size());
+  for (std::size_t k = 0; k < saved.size(); ++k) {
+    INFO("module " << saved[k].first << ": " << first_difference(saved[k].second, again[k].second));
+    CHECK(again[k].second == saved[k].second);
+  }
+
+  for (int k = 0; k < more; ++k) {
+    const double dta = advance(a, *sa, dt_max, dir);
+    const double dtb = advance(b, *sb, dt_max, dir);
+    INFO("step " << sa->step << ": dt " << dta << " vs " << dtb);
+    REQUIRE(same_bits(dta, dtb));
+  }
+  INFO(first_particle_difference(sa->particles, sb->particles));
+  CHECK(first_particle_difference(sa->particles, sb->particles).empty());
+  CHECK(same_bits(sa->time, sb->time));
+  CHECK(same_bits(sa->e_rad, sb->e_rad));
+  for (const auto& m : sa->metric_names()) {
+    if (is_wall_clock_metric(m)) continue;
+    INFO("metric " << m << ": " << sa->metric(m) << " vs " << sb->metric(m));
+    CHECK(same_bits(sa->metric(m), sb->metric(m)));
+  }
+  const Records after_a = save_all(a), after_b = save_all(b);
+  for (std::size_t k = 0; k < after_a.size(); ++k) {
+    INFO("module " << after_a[k].first << " after the continued steps: "
+                   << first_difference(without_wall_clock(after_a[k].second), without_wall_clock(after_b[k].second)));
+    CHECK(without_wall_clock(after_a[k].second) == without_wall_clock(after_b[k].second));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a cooling cloud with multigrid gravity round-trips every module's state", "[module_state]") {
+  check_round_trip("cloud", R"(
+run:     {end_time: 10, seed: 7, dt_max: 0.02}
+units:   {mass: 1.0e4 Msun, length: 12.6 pc}
+initial_conditions: {plugin: random_sphere, particles: 400, temperature: 70 K, omega: 0.3}
+eos:     {plugin: molecular}
+cooling: {plugin: h2_co}
+hydro:   {plugin: sph, smoothing: global, neighbours: 40}
+gravity: {plugin: multigrid, cells: 20000}
+integrator: {plugin: predictor_corrector}
+diagnostics:
+  - {plugin: ml91_stability}
+  - {plugin: jeans_monitor, neighbours: 40}
+)",
+                   {"molecular", "h2_co", "sph", "multigrid", "predictor_corrector", "jeans_monitor"});
+}
+
+TEST_CASE("an adiabatic collapse with adaptive SPH and direct gravity round-trips every module's state",
+          "[module_state]") {
+  check_round_trip("collapse", R"(
+run:     {end_time: 10, seed: 3, dt_max: 0.05}
+units:   {mass: 1.0e4 Msun, length: 12.6 pc}
+initial_conditions: {plugin: sphere, particles: 300, temperature: 32 K, omega: 0.2}
+eos:     {plugin: ideal_gas, gamma: 1.6666666666666667, mu: 2.33}
+hydro:   {plugin: sph, smoothing: adaptive, neighbours: 40}
+gravity: {plugin: direct, softening_mode: smoothing_length, dt_factor: 0.3}
+integrator: {plugin: predictor_corrector, courant: 0.8}
+diagnostics:
+  - {plugin: jeans_monitor, neighbours: 40, interval_steps: 2}
+)",
+                   {"sph", "direct", "predictor_corrector", "jeans_monitor"});
+}
+
+TEST_CASE("a periodic lattice shock tube round-trips every module's state", "[module_state]") {
+  check_round_trip("tube", R"(
+run:     {end_time: 10, seed: 1, dt_max: 0.05}
+initial_conditions:
+  - {plugin: lattice, type: bcc, box_min: [-1.0, 0.0, 0.0], box_max: [0.0, 1.0, 1.0], spacing: 0.16666666666666666,
+     density: 1.0, internal_energy: 2.5, periodic: xyz}
+  - {plugin: lattice, type: bcc, box_min: [0.0, 0.0, 0.0], box_max: [1.0, 1.0, 1.0], spacing: 0.25,
+     density: 0.3, internal_energy: 2.0, periodic: xyz}
+eos:        {plugin: ideal_gas, gamma: 1.4}
+hydro:      {plugin: sph, smoothing: adaptive, neighbours: 40}
+integrator: {plugin: predictor_corrector}
+)",
+                   {"sph", "predictor_corrector"});
+}
+
+TEST_CASE("an isothermal disk around the SDK's point mass round-trips every module's state", "[module_state]") {
+  check_round_trip("disk", R"(
+run:     {end_time: 10, seed: 5, dt_max: 0.05}
+units:   {mass: 1.0e4 Msun, length: 12.6 pc}
+initial_conditions: {plugin: maclaurin_disk, particles: 300, temperature: 70 K}
+eos:     {plugin: isothermal}
+hydro:   {plugin: sph, smoothing: global, neighbours: 30}
+gravity: {plugin: point_mass, mass: 0.5, softening: 0.1, dt_factor: 0.2}
+integrator: {plugin: predictor_corrector}
+diagnostics:
+  - {plugin: ml91_stability}
+)",
+                   {"sph", "point_mass", "predictor_corrector"});
+}
