@@ -150,12 +150,17 @@ void check_round_trip(const std::string& name, const std::string& yaml, const st
                    << first_difference(without_wall_clock(after_a[k].second), without_wall_clock(after_b[k].second)));
     CHECK(without_wall_clock(after_a[k].second) == without_wall_clock(after_b[k].second));
   }
+  // A record without the module's keys (a checkpoint from another version) is an error, not a default.
+  const auto mods = b.all();
+  for (std::size_t k = 0; k < mods.size(); ++k) {
+    if (saved[k].second.empty()) continue;
+    INFO("module " << mods[k].first << " given an empty record");
+    CHECK_THROWS_AS(mods[k].second->restore_state(ModuleState()), Error);
+  }
 }
 
-}  // namespace
-
-TEST_CASE("a cooling cloud with multigrid gravity round-trips every module's state", "[module_state]") {
-  check_round_trip("cloud", R"(
+// The four runs: every shipped module is in at least one.
+const char* const kCloud = R"(
 run:     {end_time: 10, seed: 7, dt_max: 0.02}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}
 initial_conditions: {plugin: random_sphere, particles: 400, temperature: 70 K, omega: 0.3}
@@ -167,13 +172,8 @@ integrator: {plugin: predictor_corrector}
 diagnostics:
   - {plugin: ml91_stability}
   - {plugin: jeans_monitor, neighbours: 40}
-)",
-                   {"molecular", "h2_co", "sph", "multigrid", "predictor_corrector", "jeans_monitor"});
-}
-
-TEST_CASE("an adiabatic collapse with adaptive SPH and direct gravity round-trips every module's state",
-          "[module_state]") {
-  check_round_trip("collapse", R"(
+)";
+const char* const kCollapse = R"(
 run:     {end_time: 10, seed: 3, dt_max: 0.05}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}
 initial_conditions: {plugin: sphere, particles: 300, temperature: 32 K, omega: 0.2}
@@ -183,12 +183,8 @@ gravity: {plugin: direct, softening_mode: smoothing_length, dt_factor: 0.3}
 integrator: {plugin: predictor_corrector, courant: 0.8}
 diagnostics:
   - {plugin: jeans_monitor, neighbours: 40, interval_steps: 2}
-)",
-                   {"sph", "direct", "predictor_corrector", "jeans_monitor"});
-}
-
-TEST_CASE("a periodic lattice shock tube round-trips every module's state", "[module_state]") {
-  check_round_trip("tube", R"(
+)";
+const char* const kTube = R"(
 run:     {end_time: 10, seed: 1, dt_max: 0.05}
 initial_conditions:
   - {plugin: lattice, type: bcc, box_min: [-1.0, 0.0, 0.0], box_max: [0.0, 1.0, 1.0], spacing: 0.16666666666666666,
@@ -198,12 +194,8 @@ initial_conditions:
 eos:        {plugin: ideal_gas, gamma: 1.4}
 hydro:      {plugin: sph, smoothing: adaptive, neighbours: 40}
 integrator: {plugin: predictor_corrector}
-)",
-                   {"sph", "predictor_corrector"});
-}
-
-TEST_CASE("an isothermal disk around the SDK's point mass round-trips every module's state", "[module_state]") {
-  check_round_trip("disk", R"(
+)";
+const char* const kDisk = R"(
 run:     {end_time: 10, seed: 5, dt_max: 0.05}
 units:   {mass: 1.0e4 Msun, length: 12.6 pc}
 initial_conditions: {plugin: maclaurin_disk, particles: 300, temperature: 70 K}
@@ -213,6 +205,36 @@ gravity: {plugin: point_mass, mass: 0.5, softening: 0.1, dt_factor: 0.2}
 integrator: {plugin: predictor_corrector}
 diagnostics:
   - {plugin: ml91_stability}
-)",
-                   {"sph", "point_mass", "predictor_corrector"});
+)";
+
+// The modules of each run whose record is not empty.
+const std::set<std::string> kCloudKeeps = {"molecular", "h2_co", "sph", "multigrid", "predictor_corrector", "jeans_monitor"};
+const std::set<std::string> kCollapseKeeps = {"sph", "direct", "predictor_corrector", "jeans_monitor"};
+const std::set<std::string> kTubeKeeps = {"sph", "predictor_corrector"};
+const std::set<std::string> kDiskKeeps = {"sph", "point_mass", "predictor_corrector"};
+
+}  // namespace
+
+TEST_CASE("a cooling cloud with multigrid gravity round-trips every module's state", "[module_state]") {
+  check_round_trip("cloud", kCloud, kCloudKeeps);
+}
+
+TEST_CASE("an adiabatic collapse with adaptive SPH and direct gravity round-trips every module's state",
+          "[module_state]") {
+  check_round_trip("collapse", kCollapse, kCollapseKeeps);
+}
+
+TEST_CASE("a periodic lattice shock tube round-trips every module's state", "[module_state]") {
+  check_round_trip("tube", kTube, kTubeKeeps);
+}
+
+TEST_CASE("an isothermal disk around the SDK's point mass round-trips every module's state", "[module_state]") {
+  check_round_trip("disk", kDisk, kDiskKeeps);
+}
+
+TEST_CASE("the state of the initial evaluation, before any step, round-trips too", "[module_state]") {
+  check_round_trip("cloud_step0", kCloud, kCloudKeeps, 0);
+  check_round_trip("collapse_step0", kCollapse, kCollapseKeeps, 0);
+  check_round_trip("tube_step0", kTube, kTubeKeeps, 0);
+  check_round_trip("disk_step0", kDisk, kDiskKeeps, 0);
 }
