@@ -7,17 +7,22 @@
 namespace module_state_test {
 
 using cloudfall::ModuleState;
+using cloudfall::ParticleSet;
 using cloudfall::Particles;
+using cloudfall::ParticleType;
 
 namespace {
 
-using Field = std::vector<double> Particles::*;
-const std::pair<const char*, Field> kFixed[] = {
-    {"x", &Particles::x},   {"y", &Particles::y},     {"z", &Particles::z},       {"vx", &Particles::vx},
-    {"vy", &Particles::vy}, {"vz", &Particles::vz},   {"ax", &Particles::ax},     {"ay", &Particles::ay},
-    {"az", &Particles::az}, {"m", &Particles::m},     {"h", &Particles::h},       {"rho", &Particles::rho},
-    {"u", &Particles::u},   {"dudt", &Particles::dudt}, {"P", &Particles::P},     {"cs", &Particles::cs},
-    {"T", &Particles::T},   {"phi", &Particles::phi}};
+// The fields every particle set has, and the gas-only ones.
+using SetField = std::vector<double> ParticleSet::*;
+const std::pair<const char*, SetField> kSetFields[] = {
+    {"x", &ParticleSet::x},   {"y", &ParticleSet::y},   {"z", &ParticleSet::z},   {"vx", &ParticleSet::vx},
+    {"vy", &ParticleSet::vy}, {"vz", &ParticleSet::vz}, {"ax", &ParticleSet::ax}, {"ay", &ParticleSet::ay},
+    {"az", &ParticleSet::az}, {"m", &ParticleSet::m},   {"h", &ParticleSet::h},   {"phi", &ParticleSet::phi}};
+using GasField = std::vector<double> Particles::*;
+const std::pair<const char*, GasField> kGasFields[] = {{"rho", &Particles::rho}, {"u", &Particles::u},
+                                                       {"dudt", &Particles::dudt}, {"P", &Particles::P},
+                                                       {"cs", &Particles::cs},   {"T", &Particles::T}};
 
 // Index of the first element whose bits differ, or -1.
 long long first_mismatch(const double* a, const double* b, std::size_t n) {
@@ -41,40 +46,63 @@ std::string describe(const ModuleState::Value& v) {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-void copy_particles(const Particles& from, Particles& to) {
+namespace {
+
+void copy_set(const ParticleSet& from, ParticleSet& to) {
+  const std::string type = cloudfall::particle_type_name(from.type());
   if (to.extra_fields().size() != from.extra_fields().size())
-    throw std::runtime_error("the resumed modules declare other fields than the saved run");
+    throw std::runtime_error("the resumed modules declare other " + type + " fields than the saved run");
   for (std::size_t k = 0; k < from.extra_fields().size(); ++k)
     if (to.extra_fields()[k].name != from.extra_fields()[k].name ||
         to.extra_fields()[k].components != from.extra_fields()[k].components)
-      throw std::runtime_error("field " + from.extra_fields()[k].name + " is declared differently");
+      throw std::runtime_error(type + " field " + from.extra_fields()[k].name + " is declared differently");
   to.resize(from.size());
   to.id = from.id;
-  for (const auto& [name, f] : kFixed) to.*f = from.*f;
+  for (const auto& [name, f] : kSetFields) to.*f = from.*f;
   for (const auto& info : from.extra_fields())
     std::memcpy(to.field(info.name), from.field(info.name), sizeof(double) * info.components * from.size());
+}
+
+template <class Set, class Field>
+std::string compare_field(const char* name, const Set& a, const Set& b, Field f) {
+  const long long i = first_mismatch((a.*f).data(), (b.*f).data(), a.size());
+  if (i < 0) return "";
+  std::ostringstream os;
+  os.precision(17);
+  os << cloudfall::particle_type_name(a.type()) << " " << name << "[" << i << "]: " << (a.*f)[i] << " vs "
+     << (b.*f)[i];
+  return os.str();
+}
+
+std::string first_set_difference(const ParticleSet& a, const ParticleSet& b) {
+  const std::string type = cloudfall::particle_type_name(a.type());
+  if (a.size() != b.size()) return type + " counts differ";
+  if (a.id != b.id) return type + " ids differ";
+  for (const auto& [name, f] : kSetFields)
+    if (std::string d = compare_field(name, a, b, f); !d.empty()) return d;
+  if (a.extra_fields().size() != b.extra_fields().size()) return type + " registered fields differ";
+  for (const auto& info : a.extra_fields()) {
+    if (!b.has_field(info.name)) return type + " field " + info.name + " missing";
+    const long long i = first_mismatch(a.field(info.name), b.field(info.name), a.size() * info.components);
+    if (i >= 0) return type + " " + info.name + "[" + std::to_string(i) + "] differs";
+  }
+  return "";
+}
+
+}  // namespace
+
+void copy_particles(const Particles& from, Particles& to) {
+  for (ParticleType t : cloudfall::all_particle_types) copy_set(from.of(t), to.of(t));
+  to.resize(from.size());  // the gas-only fields
+  for (const auto& [name, f] : kGasFields) to.*f = from.*f;
   to.domain = from.domain;
 }
 
 std::string first_particle_difference(const Particles& a, const Particles& b) {
-  if (a.size() != b.size()) return "particle counts differ";
-  if (a.id != b.id) return "ids differ";
-  const std::size_t n = a.size();
-  for (const auto& [name, f] : kFixed) {
-    const long long i = first_mismatch((a.*f).data(), (b.*f).data(), n);
-    if (i >= 0) {
-      std::ostringstream os;
-      os.precision(17);
-      os << name << "[" << i << "]: " << (a.*f)[i] << " vs " << (b.*f)[i];
-      return os.str();
-    }
-  }
-  if (a.extra_fields().size() != b.extra_fields().size()) return "registered fields differ";
-  for (const auto& info : a.extra_fields()) {
-    if (!b.has_field(info.name)) return "field " + info.name + " missing";
-    const long long i = first_mismatch(a.field(info.name), b.field(info.name), n * info.components);
-    if (i >= 0) return info.name + "[" + std::to_string(i) + "] differs";
-  }
+  for (ParticleType t : cloudfall::all_particle_types)
+    if (std::string d = first_set_difference(a.of(t), b.of(t)); !d.empty()) return d;
+  for (const auto& [name, f] : kGasFields)
+    if (std::string d = compare_field(name, a, b, f); !d.empty()) return d;
   return "";
 }
 

@@ -18,6 +18,7 @@
 
 #include "cloudfall/roles.hpp"
 #include "cloudfall_core/simulation.hpp"
+#include "cloudfall_core/state_control.hpp"
 #include "core_driver.hpp"
 #include "module_state_support.hpp"
 
@@ -50,17 +51,19 @@ PreparedRun prepare(const std::string& name, const std::string& yaml) {
 
 // One step as the core's run loop takes it (core/src/run/simulation.cpp): the modules' limit times
 // the integrator's factor, capped by run.dt_max; the integrator's step; time and step advanced;
-// every diagnostic. Returns dt.
-double advance(ModuleSet& ms, State& s, double dt_max, const std::string& dir) {
+// the after-step and analysis stages. Returns dt.
+double advance(ModuleSet& ms, State& s, double dt_max) {
   CoreDriver driver(ms);
-  double dt = driver.dt_limit(s, nullptr) * ms.integrator->dt_factor();
+  Integrator* integrator = ms.first<Integrator>();
+  REQUIRE(integrator);
+  double dt = driver.dt_limit(s, nullptr) * integrator->dt_factor();
   dt = std::min(dt, dt_max);
   REQUIRE(std::isfinite(dt));
-  s.dt = dt;
-  ms.integrator->step(s, driver, dt);
-  s.time += dt;
-  ++s.step;
-  for (auto& d : ms.diagnostics) d->analyse(s, dir);
+  StateControl::set_dt(s, dt);
+  integrator->step(s, driver, dt);
+  StateControl::advance(s, dt);
+  driver.run_stage(Stage::AfterStep, s);
+  driver.run_stage(Stage::Analyse, s);
   return dt;
 }
 
@@ -80,8 +83,8 @@ void resume(ModuleSet& ms, State& s, const State& from, const Records& records, 
   s.log = &log;
   for (const auto& [name, mod] : ms.all()) mod->declare_fields(s.particles);
   copy_particles(from.particles, s.particles);
-  s.eos = ms.eos.get();
-  s.cooling = ms.cooling.empty() ? nullptr : ms.cooling.front().get();
+  s.eos = ms.first<Eos>();
+  s.cooling = ms.first<Cooling>();
   for (const auto& [name, mod] : ms.all()) mod->setup(s);
   const auto mods = ms.all();
   REQUIRE(mods.size() == records.size());
@@ -89,13 +92,13 @@ void resume(ModuleSet& ms, State& s, const State& from, const Records& records, 
     REQUIRE(mods[k].first == records[k].first);
     mods[k].second->restore_state(records[k].second);
   }
-  s.time = from.time;
-  s.dt = from.dt;
-  s.step = from.step;
-  s.e_rad = from.e_rad;
-  s.e_rad_last_step = from.e_rad_last_step;
+  StateControl::set_time(s, from.time());
+  StateControl::set_dt(s, from.dt());
+  StateControl::set_step(s, from.step());
+  StateControl::set_radiated(s, from.e_rad(), from.e_rad_last_step());
+  StateControl::set_output_dir(s, from.output_dir());
   REQUIRE(s.metric_names() == from.metric_names());
-  for (const auto& m : from.metric_names()) s.set_metric(m, from.metric(m));
+  for (const auto& m : from.metric_names()) s.set_metric(s.declare_metric(m, s.metric_doc(m)), from.metric(m));
 }
 
 // Saves after `steps`, resumes, continues both for `more` steps; `stateful`: the modules whose
@@ -110,8 +113,9 @@ void check_round_trip(const std::string& name, const std::string& yaml, const st
 
   ModuleSet a = create_modules(run, log);
   auto sa = std::make_unique<State>();
+  StateControl::set_output_dir(*sa, dir);
   initialise_state(a, *sa, run.units, log);
-  for (int k = 0; k < steps; ++k) advance(a, *sa, dt_max, dir);
+  for (int k = 0; k < steps; ++k) advance(a, *sa, dt_max);
 
   const Records saved = save_all(a);
   for (const auto& [module, record] : saved) {
@@ -130,15 +134,15 @@ void check_round_trip(const std::string& name, const std::string& yaml, const st
   }
 
   for (int k = 0; k < more; ++k) {
-    const double dta = advance(a, *sa, dt_max, dir);
-    const double dtb = advance(b, *sb, dt_max, dir);
-    INFO("step " << sa->step << ": dt " << dta << " vs " << dtb);
+    const double dta = advance(a, *sa, dt_max);
+    const double dtb = advance(b, *sb, dt_max);
+    INFO("step " << sa->step() << ": dt " << dta << " vs " << dtb);
     REQUIRE(same_bits(dta, dtb));
   }
   INFO(first_particle_difference(sa->particles, sb->particles));
   CHECK(first_particle_difference(sa->particles, sb->particles).empty());
-  CHECK(same_bits(sa->time, sb->time));
-  CHECK(same_bits(sa->e_rad, sb->e_rad));
+  CHECK(same_bits(sa->time(), sb->time()));
+  CHECK(same_bits(sa->e_rad(), sb->e_rad()));
   for (const auto& m : sa->metric_names()) {
     if (is_wall_clock_metric(m)) continue;
     INFO("metric " << m << ": " << sa->metric(m) << " vs " << sb->metric(m));
@@ -166,6 +170,7 @@ units:   {mass: 1.0e4 Msun, length: 12.6 pc}
 initial_conditions: {plugin: random_sphere, particles: 400, temperature: 70 K, omega: 0.3}
 eos:     {plugin: molecular}
 cooling: {plugin: h2_co}
+heating: {plugin: uniform, rate: 2.0e-4, temperature_ceiling: 60 K}  # erg/g/s
 hydro:   {plugin: sph, smoothing: global, neighbours: 40}
 gravity: {plugin: multigrid, cells: 20000}
 integrator: {plugin: predictor_corrector}
@@ -215,7 +220,7 @@ const std::set<std::string> kDiskKeeps = {"sph", "point_mass", "predictor_correc
 
 }  // namespace
 
-TEST_CASE("a cooling cloud with multigrid gravity round-trips every module's state", "[module_state]") {
+TEST_CASE("a cooling and heated cloud with multigrid gravity round-trips every module's state", "[module_state]") {
   check_round_trip("cloud", kCloud, kCloudKeeps);
 }
 
