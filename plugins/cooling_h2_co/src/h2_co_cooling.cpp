@@ -77,7 +77,7 @@ ParamSpec H2CoCooling::describe() {
   s.optional<bool>("co", true, "CO rotational cooling (ML91 eqs. 4.2-4.3)");
   s.optional<bool>("h2_h", true, "H2 cooling by collisions with H atoms (ML91 eq. 4.4)");
   s.optional<bool>("h2_h2", true, "H2 cooling by collisions with H2 (HM79; gamma_J^H2 unverified)");
-  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (molecular.md 2.6)");
+  s.optional<bool>("cosmic_rays", false, "cosmic-ray heating cr_coefficient * n(H2) (docs/physics/cooling.md §7)");
   s.optional<double>("cr_coefficient", 6.4e-28,
                      "cosmic-ray heating per H2 molecule (Goldsmith & Langer 1978), erg/s")
       .min(0.0);
@@ -170,7 +170,7 @@ void H2CoCooling::energy_update(State& s, const double* u_start, double dt) {
     reduction(max : evaluations_max, substeps_max) reduction(min : t_cool_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
     const auto i = static_cast<std::size_t>(si);
-    const double rho_code = p.rho[i];  // rho_half on entry (molecular.md 1.7(2): u(T1) at rho_half)
+    const double rho_code = p.rho[i];  // rho_half on entry (docs/physics/molecular_eos.md §9(2): u(T1) at rho_half)
     cooling::ImplicitEnergyStep step;
     step.rho = rho_code * rho_unit;
     step.n = step.rho * nH_per_rho;
@@ -282,7 +282,7 @@ Table H2CoCooling::tabulate(const std::vector<std::vector<double>>& axes) const 
   gas.X = X_;
   gas.Y = Y_;
   Table t;
-  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (molecular.md 2.7).
+  // cgs throughout: Lambda in erg cm^-3 s^-1, t_cool = rho u / |Lambda - Gamma| in yr (docs/physics/cooling.md §9).
   t.columns = {"n_tot", "T", "lambda_total", "lambda_co", "lambda_h2_h2", "lambda_h2_h", "heating_cr", "t_cool",
                "y"};
   for (double n_tot : axes.at(0)) {
