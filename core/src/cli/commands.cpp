@@ -158,7 +158,7 @@ int cmd_check(const std::vector<std::string>& args) {
   State state;
   core::initialise_state(modules, state, run.units, log);
   for (const auto& w : run.plugins->warnings()) std::cerr << "warning: " << w << "\n";
-  for (const auto& n : run.config.notes) std::cerr << "warning: " << n << "\n";
+  for (const auto& w : run.config.warnings) std::cerr << "warning: " << w << "\n";
   std::cerr << o.config_file << ": ok (" << run.config.modules.size() << " modules, " << state.particles.size()
             << " particles)\n";
   return 0;

@@ -61,6 +61,11 @@ ParamValue to_param_value(const T& v) {
   else return ParamValue(std::string(v));
 }
 
+// What the config does when a parameter with a fallback is given and differs from the value it
+// defaults to: accept it (run.seed for an IC's seed), warn ("warning [fallback-mismatch]: ...", the
+// run goes on) or fail like any other config error.
+enum class FallbackMismatch { accept, warn, error };
+
 struct CLOUDFALL_API ParamDef {
   std::string name;
   ParamType type = ParamType::Real;
@@ -72,7 +77,11 @@ struct CLOUDFALL_API ParamDef {
   bool min_exclusive = false;
   std::vector<std::string> choices;  // allowed values for String
   std::vector<long long> choice_values;  // the enum value of each choice (ParamSpec::choice), else empty
-  std::string fallback;  // dotted key ("run.seed", "hydro.neighbours") whose value is used when this one is not given
+  // Dotted key ("run.seed", "hydro.neighbours") whose resolved value this one defaults to when it
+  // is not given: a core section, or a single-module role resolved before this one (role order);
+  // when that role is absent (or `none`), the parameter's own default applies.
+  std::string fallback;
+  FallbackMismatch fallback_mismatch = FallbackMismatch::accept;
   std::string allowed() const;  // human-readable: "a real number >= 0 (K)"
 };
 
@@ -102,7 +111,8 @@ class CLOUDFALL_API ParamBuilder {
   ParamBuilder& range(double lo, double hi) { return min(lo).max(hi); }
   ParamBuilder& choices(std::vector<std::string> c);
   ParamBuilder& unit(std::string u);
-  ParamBuilder& fallback(std::string key);
+  // Throws Error unless key is "section.key".
+  ParamBuilder& fallback(std::string key, FallbackMismatch on_mismatch = FallbackMismatch::accept);
 
  private:
   ParamDef& def();
