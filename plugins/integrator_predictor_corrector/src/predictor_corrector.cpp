@@ -4,6 +4,10 @@
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/integrator.hpp>
 
+#include <array>
+#include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace cloudfall::plugins {
@@ -87,6 +91,33 @@ class PredictorCorrector final : public Integrator {
 
   double dt_factor() const override { return scale_; }
 
+  // Checkpoints: the midpoint arrays behind diagnostic_view(), which the stats.csv row and the
+  // progress line of the step just taken read (empty before the first step), for the gas and for
+  // every other type. The start-of-step velocities and energies (v0x_, u0_, Buffers::v0) are
+  // scratch, overwritten at the start of every step before they are read: not saved.
+  void save_state(ModuleState& st) const override {
+    for (const auto& [key, v] : midpoint_arrays(*this)) st.put(key, *v);
+    for (ParticleType t : other_types_) {
+      const Buffers& b = buffers_[static_cast<std::size_t>(t)];
+      const std::string type = particle_type_name(t);
+      for (int c = 0; c < 3; ++c) {
+        st.put(type + ".midpoint_" + kAxes[c], b.xm[c]);
+        st.put(type + ".mean_v" + kAxes[c], b.vm[c]);
+      }
+    }
+  }
+  void restore_state(const ModuleState& st) override {
+    for (const auto& [key, v] : midpoint_arrays(*this)) *v = st.reals(key);
+    for (ParticleType t : other_types_) {
+      Buffers& b = buffers_[static_cast<std::size_t>(t)];
+      const std::string type = particle_type_name(t);
+      for (int c = 0; c < 3; ++c) {
+        b.xm[c] = st.reals(type + ".midpoint_" + kAxes[c]);
+        b.vm[c] = st.reals(type + ".mean_v" + kAxes[c]);
+      }
+    }
+  }
+
  private:
   // The same drift-kick-drift for the particles of the other types (sinks, stars, dark matter).
   struct Buffers {
@@ -124,6 +155,21 @@ class PredictorCorrector final : public Integrator {
   void resize(std::size_t n) {
     for (auto* v : {&v0x_, &v0y_, &v0z_, &xm_, &ym_, &zm_, &vmx_, &vmy_, &vmz_, &um_, &u0_}) v->resize(n);
   }
+  template <class Self>  // Self: PredictorCorrector or const PredictorCorrector
+  using MidpointArrays = std::array<
+      std::pair<const char*, std::conditional_t<std::is_const_v<Self>, const std::vector<double>*, std::vector<double>*>>,
+      7>;
+  template <class Self>
+  static MidpointArrays<Self> midpoint_arrays(Self& self) {
+    return MidpointArrays<Self>{{{"midpoint_x", &self.xm_},
+                                 {"midpoint_y", &self.ym_},
+                                 {"midpoint_z", &self.zm_},
+                                 {"mean_vx", &self.vmx_},
+                                 {"mean_vy", &self.vmy_},
+                                 {"mean_vz", &self.vmz_},
+                                 {"mean_u", &self.um_}}};
+  }
+  static constexpr const char* kAxes[3] = {"x", "y", "z"};
   static constexpr ParticleType other_types_[] = {ParticleType::DarkMatter, ParticleType::DarkMatterBackground,
                                                   ParticleType::Sink, ParticleType::Star, ParticleType::BlackHole};
   double scale_;
