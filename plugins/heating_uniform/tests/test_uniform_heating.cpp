@@ -55,7 +55,7 @@ TEST_CASE("uniform heating: u grows as u0 + Gamma t and e_tot + e_rad is conserv
   // integrates a constant rate exactly), so e_therm(t) - e_therm(0) = M rate t and e_rad = -M rate t.
   const auto s = testing::read_stats_csv(run("alone", "initial_conditions: {plugin: random_sphere, particles: 64, temperature: 10 K}\n"
                                          "eos: {plugin: ideal_gas}\n"
-                                         "heating: {plugin: uniform, rate: 1e-4}\n"
+                                         "heating: {plugin: uniform, rate: 1e-4 erg/g/s}\n"
                                          "run: {end_time: 0.5, dt_max: 0.05}\n"));
   const RunContext ctx = testing::cloud_context();
   const double rate = 1e-4 * ctx.units.time_s / ctx.units.specific_energy_erg_g;  // total mass 1
@@ -78,7 +78,7 @@ TEST_CASE("uniform heating beside h2_co cooling: both act and the energy books s
       "initial_conditions: {plugin: random_sphere, particles: 64, temperature: 30 K}\n"
       "eos: {plugin: molecular}\nhydro: {plugin: sph}\ncooling: {plugin: h2_co}\nrun: {end_time: 0.3, dt_max: 0.01}\n";
   const auto cooled = testing::read_stats_csv(run("cooling_only", common));
-  const auto heated = testing::read_stats_csv(run("cooling_and_heating", common + "heating: {plugin: uniform, rate: 2e-4}\n"));
+  const auto heated = testing::read_stats_csv(run("cooling_and_heating", common + "heating: {plugin: uniform, rate: 2e-4 erg/g/s}\n"));
   CHECK(heated.at("t_max").back() > cooled.at("t_max").back());
   // With SPH the books also carry the integrator's error: bounded by 1e-3 of the initial thermal
   // energy over 30 steps (the unheated run's own drift is of the same order).
