@@ -7,33 +7,18 @@
 
 namespace cloudfall::plugins {
 
-namespace {
-
-// X and Y for the composition queries (the gas is molecular: y = 0); X + Y <= 1.
-double checked_helium_fraction(const Params& p) {
-  const double X = p.get<double>("hydrogen_fraction"), Y = p.get<double>("helium_fraction");
-  if (X + Y > 1.0 + 1e-12) p.error("helium_fraction", "hydrogen_fraction + helium_fraction exceeds 1");
-  return Y;
-}
-
-}  // namespace
-
 ParamSpec IdealGasEos::describe() {
   ParamSpec s("ideal_gas", "ideal gas: P = (gamma - 1) rho u");
   s.optional<double>("gamma", 5.0 / 3.0, "adiabatic index").min_exclusive(1.0);
   s.optional<double>("mu", 2.33, "mean molecular weight (in units of m_H), for T = (gamma-1) mu u / R0")
       .min_exclusive(0.0);
-  s.optional<double>("hydrogen_fraction", 0.75,
-                     "hydrogen mass fraction X, all molecular (y = 0), for the composition queries (cooling's n_tot)")
-      .range(0.0, 1.0);
-  s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y for the composition queries; X + Y <= 1")
-      .range(0.0, 1.0);
+  declare_fixed_composition(s);
   return s;
 }
 
 IdealGasEos::IdealGasEos(const Params& p, const RunContext& ctx)
     : IdealGasEos(p.get<double>("gamma"), p.get<double>("mu"), p.get<double>("hydrogen_fraction"),
-                  checked_helium_fraction(p), ctx.units) {}
+                  fixed_helium_fraction(p), ctx.units) {}
 
 IdealGasEos::IdealGasEos(double gamma, double mu, double X, double Y, const UnitSystem& units)
     : gamma_(gamma), mu_(mu), X_(X), Y_(Y), zeta_(units.zeta_per_kelvin(mu)), units_(units) {

@@ -7,34 +7,19 @@
 
 namespace cloudfall::plugins {
 
-namespace {
-
-// X and Y for the composition queries (the gas is molecular: y = 0); X + Y <= 1.
-double checked_helium_fraction(const Params& p) {
-  const double X = p.get<double>("hydrogen_fraction"), Y = p.get<double>("helium_fraction");
-  if (X + Y > 1.0 + 1e-12) p.error("helium_fraction", "hydrogen_fraction + helium_fraction exceeds 1");
-  return Y;
-}
-
-}  // namespace
-
 ParamSpec IsothermalEos::describe() {
   ParamSpec s("isothermal", "isothermal gas: P = rho R0 T / mu (ML91 eq. 9.2)");
   s.optional_unset<double>("temperature", "gas temperature for every particle (default: each particle's initial T)")
       .unit("K")
       .min_exclusive(0.0);
   s.optional<double>("mu", 2.33, "mean molecular weight (in units of m_H)").min_exclusive(0.0);
-  s.optional<double>("hydrogen_fraction", 0.75,
-                     "hydrogen mass fraction X, all molecular (y = 0), for the composition queries (cooling's n_tot)")
-      .range(0.0, 1.0);
-  s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y for the composition queries; X + Y <= 1")
-      .range(0.0, 1.0);
+  declare_fixed_composition(s);
   return s;
 }
 
 IsothermalEos::IsothermalEos(const Params& p, const RunContext& ctx)
     : IsothermalEos(p.has("temperature") ? std::optional<double>(p.get<double>("temperature")) : std::nullopt,
-                    p.get<double>("mu"), p.get<double>("hydrogen_fraction"), checked_helium_fraction(p), ctx.units) {}
+                    p.get<double>("mu"), p.get<double>("hydrogen_fraction"), fixed_helium_fraction(p), ctx.units) {}
 
 IsothermalEos::IsothermalEos(std::optional<double> temperature, double mu, double X, double Y,
                              const UnitSystem& units)

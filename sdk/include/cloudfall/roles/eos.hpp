@@ -7,6 +7,7 @@
 #pragma once
 
 #include "cloudfall/module.hpp"
+#include "cloudfall/params.hpp"
 
 namespace cloudfall {
 
@@ -44,5 +45,22 @@ class CLOUDFALL_API Eos : public Module {
   // in [0, 1]; 0 for fully molecular gas. Arguments as for mean_molecular_weight: T [K], rho [code].
   virtual double atomic_fraction(double T, double rho) const = 0;
 };
+
+// For an EOS without chemistry of its own (molecular hydrogen, y = 0): its X and Y parameters, for
+// the composition queries (the cooling's n_tot).
+inline void declare_fixed_composition(ParamSpec& s) {
+  s.optional<double>("hydrogen_fraction", 0.75,
+                     "hydrogen mass fraction X, all molecular (y = 0), for the composition queries (cooling's n_tot)")
+      .range(0.0, 1.0);
+  s.optional<double>("helium_fraction", 0.25, "helium mass fraction Y for the composition queries; X + Y <= 1")
+      .range(0.0, 1.0);
+}
+
+// Y, after checking X + Y <= 1 (a located error at helium_fraction otherwise).
+inline double fixed_helium_fraction(const Params& p) {
+  const double X = p.get<double>("hydrogen_fraction"), Y = p.get<double>("helium_fraction");
+  if (X + Y > 1.0 + 1e-12) p.error("helium_fraction", "hydrogen_fraction + helium_fraction exceeds 1");
+  return Y;
+}
 
 }  // namespace cloudfall
