@@ -28,6 +28,7 @@ class StateControl {
     s.e_rad_last_step_ = last_step;
   }
   static void set_output_dir(State& s, std::string dir) { s.output_dir_ = std::move(dir); }
+  static void set_active(State& s, const ActiveSet& a) { s.active_ = a; }
 };
 
 }  // namespace cloudfall::core

@@ -44,6 +44,13 @@ void CoreDriver::check(const State& s, const std::string& plugin, const char* st
 
 void CoreDriver::evaluate(State& s) {
   Particles& p = s.particles;
+  const ActiveSet& act = s.active();
+  if (!act.all()) {
+    evaluate_active(s);
+    return;
+  }
+  double* rate = act.individual ? p.field(kSourceRateField) : nullptr;
+  if (rate) std::copy(rate, rate + p.size(), p.field(kSourceRateStartField));
   for (ParticleSet* set : p.massive_sets()) {
     const std::size_t n = set->size();
     double *ax = set->ax.data(), *ay = set->ay.data(), *az = set->az.data(), *phi = set->phi.data();
@@ -58,6 +65,13 @@ void CoreDriver::evaluate(State& s) {
         source_power_ = 0;
         continue;
       }
+      if (rate) {
+        std::vector<double> before = p.dudt;
+        run_stage(st, s);
+        for (std::size_t i = 0; i < p.size(); ++i) rate[i] = p.dudt[i] - before[i];
+        source_power_ = 0;
+        continue;
+      }
       const double before = mass_weighted_rate(p);
       run_stage(st, s);
       source_power_ = mass_weighted_rate(p) - before;
@@ -65,6 +79,79 @@ void CoreDriver::evaluate(State& s) {
       run_stage(st, s);
     }
   }
+}
+
+// Individual time steps: the same stages for the active particles only; the others keep a, phi
+// and dudt of their own last evaluation.
+void CoreDriver::evaluate_active(State& s) {
+  Particles& p = s.particles;
+  const ActiveSet& act = s.active();
+  for (ParticleSet* set : p.massive_sets()) {
+    const ActiveSet::Type& at = act.of(set->type());
+    const auto count = static_cast<std::ptrdiff_t>(at.count);
+    double *ax = set->ax.data(), *ay = set->ay.data(), *az = set->az.data(), *phi = set->phi.data();
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < count; ++k) {
+      const std::size_t i = at.index[k];
+      ax[i] = ay[i] = az[i] = phi[i] = 0.0;
+    }
+  }
+  const ActiveSet::Type& gas = act.of(ParticleType::Gas);
+  const std::size_t count = gas.count;
+  for (std::size_t k = 0; k < count; ++k) p.dudt[gas.index[k]] = 0.0;
+  double* rate = p.field(kSourceRateField);
+  double* rate_start = p.field(kSourceRateStartField);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = gas.index[k];
+    rate_start[i] = rate[i];
+    rate[i] = 0.0;
+  }
+  for (Stage st : kEvaluationStages) {
+    if (st == Stage::Sources && !schedule_[static_cast<std::size_t>(st)].empty()) {
+      std::vector<double> before(count);
+      for (std::size_t k = 0; k < count; ++k) before[k] = p.dudt[gas.index[k]];
+      run_stage(st, s);
+      for (std::size_t k = 0; k < count; ++k) rate[gas.index[k]] = p.dudt[gas.index[k]] - before[k];
+    } else {
+      run_stage(st, s);
+    }
+  }
+  source_power_ = 0;
+}
+
+// Individual time steps: the radiated energy is booked per particle over its own step; what the
+// sources added over it is the mean of their rates at its two ends (the rate the integrator passes
+// in dudt is the same mean of the SPH sum and the sources).
+void CoreDriver::energy_update(State& s, const double* u_start, const double* dt) {
+  if (!evolves_energy()) return;
+  Particles& p = s.particles;
+  const ActiveSet::Type& gas = s.active().of(ParticleType::Gas);
+  const bool all = s.active().all();
+  const auto count = static_cast<std::ptrdiff_t>(all ? p.size() : gas.count);
+  const std::uint32_t* index = gas.index;
+  const double* rate = p.field(kSourceRateField);
+  const double* rate_start = p.field(kSourceRateStartField);
+  double lost = 0, added = 0;
+  if (cooling_) {
+    const std::string name = m_.find(cooling_)->name();
+    stage(name, "energy_update", s, [&] { cooling_->energy_update(s, u_start, dt); });
+    check(s, name, "energy_update");
+#pragma omp parallel for reduction(+ : lost, added) schedule(static)
+    for (std::ptrdiff_t k = 0; k < count; ++k) {
+      const std::size_t i = all ? static_cast<std::size_t>(k) : index[k];
+      lost += p.m[i] * (u_start[i] + dt[i] * p.dudt[i] - p.u[i]);
+      added += p.m[i] * dt[i] * 0.5 * (rate_start[i] + rate[i]);
+    }
+  } else {
+#pragma omp parallel for reduction(+ : added) schedule(static)
+    for (std::ptrdiff_t k = 0; k < count; ++k) {
+      const std::size_t i = all ? static_cast<std::size_t>(k) : index[k];
+      p.u[i] = u_start[i] + dt[i] * p.dudt[i];
+      added += p.m[i] * dt[i] * 0.5 * (rate_start[i] + rate[i]);
+    }
+    check(s, "core", "energy_update");
+  }
+  StateControl::add_radiated(s, lost - added);
 }
 
 bool CoreDriver::evolves_energy() const { return eos_ && eos_->evolves_energy(); }

@@ -17,6 +17,7 @@ class CoreDriver final : public Driver {
   explicit CoreDriver(ModuleSet& modules);
   void evaluate(State& s) override;
   void energy_update(State& s, const double* u_start, double dt) override;
+  void energy_update(State& s, const double* u_start, const double* dt) override;
   void after_drift(State& s) override;
   bool evolves_energy() const override;
 
@@ -35,6 +36,7 @@ class CoreDriver final : public Driver {
  private:
   static constexpr std::size_t kStages = static_cast<std::size_t>(Stage::Analyse) + 1;
   void run_stage(Stage st, State& s, FiniteScope scope);
+  void evaluate_active(State& s);
   void check(const State& s, const std::string& plugin, const char* stage, FiniteScope scope = FiniteScope::all) const;
   bool check_every_stage_ = true;
   ModuleSet& m_;
@@ -43,6 +45,12 @@ class CoreDriver final : public Driver {
   Cooling* cooling_ = nullptr;
   double source_power_ = 0;  // sum m du/dt added by the Sources stage of the last evaluation
 };
+
+// Individual time steps: each gas particle's du/dt from the Sources stage at its last evaluation
+// and at the one before (the start of its step), for the energy the sources add over its step.
+// Gas fields the core declares (not in snapshots, in checkpoints) when run.timesteps is individual.
+inline constexpr const char* kSourceRateField = "SourceRate";
+inline constexpr const char* kSourceRateStartField = "SourceRateStart";
 
 // Runs f(); an exception from it becomes an Error naming the plugin and stage. A ConfigError, and
 // a NonFiniteError (which already names the stage that made the value, e.g. inside the

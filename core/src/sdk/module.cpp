@@ -10,6 +10,31 @@ Table Module::tabulate(const std::vector<std::vector<double>>&) const {
   throw Error("this module does not tabulate");
 }
 
+void Module::dt_limits(const State& s, ParticleType t, double* limit) const {
+  const double d = dt_limit(s);
+  const ActiveSet& a = s.active();
+  const std::size_t n = s.particles.of(t).size();
+  const std::size_t count = a.count(t, n);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = a.at(t, k);
+    if (d < limit[i]) limit[i] = d;
+  }
+}
+
+void Cooling::energy_update(State&, const double*, const double*) {
+  throw Error("this cooling module does not support individual time steps (run.timesteps: individual)");
+}
+
+namespace {
+[[noreturn]] void no_individual() {
+  throw Error("this integrator does not support individual time steps (run.timesteps: individual)");
+}
+}  // namespace
+void Integrator::open_steps(State&, Driver&) { no_individual(); }
+void Integrator::drift(State&, Driver&, double) { no_individual(); }
+void Integrator::close_steps(State&, Driver&) { no_individual(); }
+void Integrator::shorten_step(State&, ParticleType, std::size_t, double, double, double) { no_individual(); }
+
 InitialConditions::~InitialConditions() = default;
 Eos::~Eos() = default;
 Hydro::~Hydro() = default;

@@ -38,6 +38,16 @@ class CLOUDFALL_API Module {
   virtual void run_stage(Stage, State&) {}
   // Largest time step this module allows now (code units); infinity for no limit.
   virtual double dt_limit(const State&) const { return std::numeric_limits<double>::infinity(); }
+  // Individual time steps (run.timesteps: individual, active_set.hpp): lower limit[i] to the
+  // largest step this module allows particle i of type t (code units), for the active particles
+  // of s.active() (the others' entries are not read). On entry limit holds infinity or the other
+  // modules' values. The default lowers every active particle's entry to dt_limit(s): correct,
+  // but it puts every particle on the step of the most demanding one.
+  virtual void dt_limits(const State& s, ParticleType t, double* limit) const;
+  // True when the module follows the contract of active_set.hpp (it computes for the active
+  // particles only and leaves the others' values alone). A run with run.timesteps: individual
+  // refuses a module of an evaluation stage, a cooling module or an integrator that says false.
+  virtual bool supports_individual_steps() const { return false; }
   // Called once at the end of the run (summaries to the log).
   virtual void finish(State&) {}
   // What the module carries between steps, for checkpoints (module_state.hpp). save_state may be

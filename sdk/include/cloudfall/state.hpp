@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cloudfall/active_set.hpp"
 #include "cloudfall/export.hpp"
 #include "cloudfall/log.hpp"
 #include "cloudfall/particles.hpp"
@@ -53,6 +54,9 @@ class CLOUDFALL_API State {
   double e_rad() const { return e_rad_; }
   double e_rad_last_step() const { return e_rad_last_step_; }
   const std::string& output_dir() const { return output_dir_; }  // the run's folder ("" outside a run)
+  // Individual time steps: the particles the current evaluation (or integrator call) is for
+  // (active_set.hpp). With global steps every particle is active (active().all()).
+  const ActiveSet& active() const { return active_; }
 
   // The run's equation of state (null when none): cooling asks it for u(T, rho) and the composition.
   const Eos* eos = nullptr;
@@ -81,6 +85,7 @@ class CLOUDFALL_API State {
   double e_rad_ = 0;
   double e_rad_last_step_ = 0;
   std::string output_dir_;
+  ActiveSet active_;
   std::vector<std::string> metric_names_;
   std::vector<double> metric_values_;
   std::vector<std::string> metric_docs_;

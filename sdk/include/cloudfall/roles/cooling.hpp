@@ -25,6 +25,11 @@ class CLOUDFALL_API Cooling : public Module {
   // One cooling module per run: its solve is implicit in the whole net rate (heating terms that
   // are functions of rho and T belong to the heating role, treated explicitly like Q).
   virtual void energy_update(State& s, const double* u_start, double dt) = 0;
+  // Individual time steps: the same update for the active gas particles of s.active() only,
+  // particle i over its own step dt[i] (dt indexed by particle, like u_start); particles.dudt holds
+  // each one's explicit rate averaged over its step. The others' u and T must not change. The
+  // default refuses (a module that implements it also says supports_individual_steps()).
+  virtual void energy_update(State& s, const double* u_start, const double* dt);
   // The cooling time rho u / |Lambda - Gamma| (code time units; infinity where nothing cools) of
   // gas at temperature T [K], code density rho and specific energy u (code units), for diagnostics.
   virtual double cooling_time(const State& s, double T, double rho, double u) const = 0;

@@ -17,6 +17,9 @@ class CLOUDFALL_API Driver {
   // array the integrator keeps): the cooling module's implicit solve if any, else
   // u = u_start + dt * dudt. Does nothing when the EOS does not evolve u.
   virtual void energy_update(State& s, const double* u_start, double dt) = 0;
+  // Individual time steps: energy_update for the active gas particles of s.active(), particle i
+  // over dt[i] from u_start[i], with particles.dudt its rate averaged over its step.
+  virtual void energy_update(State& s, const double* u_start, const double* dt) = 0;
   // After positions moved: wrap periodic coordinates.
   virtual void after_drift(State& s) = 0;
   // False when u is not evolved (isothermal EOS, or no EOS).
@@ -59,6 +62,21 @@ class CLOUDFALL_API Integrator : public Module {
   virtual DiagnosticView diagnostic_view() const { return {}; }
   // Safety factor applied to the smallest of the modules' time-step limits (1: use them as they are).
   virtual double dt_factor() const { return 1.0; }
+
+  // Individual time steps (run.timesteps: individual; docs/timesteps.md), for an integrator that
+  // says supports_individual_steps(). The core keeps the bins and calls, per sub-step:
+  // open_steps (the particles of s.active() begin a step of ActiveSet::Type::dt[i]; their a and
+  // dudt are those of the evaluation at its start), drift (every particle of every type by dt:
+  // positions, and the velocities and energies predicted to the new time), the evaluation of the
+  // particles whose step ends there (s.active()), close_steps (those particles end their step),
+  // and shorten_step for each particle the limiter wakes. After close_steps an active particle's
+  // x, v and u are those at the end of its step; at a full synchronisation every particle's are.
+  virtual void open_steps(State& s, Driver& d);
+  virtual void drift(State& s, Driver& d, double dt);
+  virtual void close_steps(State& s, Driver& d);
+  // The limiter shortened the step of particle i of type t, begun `elapsed` ago, from dt_old to
+  // dt_new (its start unchanged; dt_new > elapsed).
+  virtual void shorten_step(State& s, ParticleType t, std::size_t i, double dt_old, double dt_new, double elapsed);
 };
 
 }  // namespace cloudfall
