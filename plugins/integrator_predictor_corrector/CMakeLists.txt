@@ -1,1 +1,1 @@
-cloudfall_add_plugin(cf_integrator_predictor_corrector SOURCES src/predictor_corrector.cpp)
+cloudfall_add_plugin(cf_integrator_predictor_corrector SOURCES src/predictor_corrector.cpp src/block_steps.cpp)

@@ -65,6 +65,11 @@ class CLOUDFALL_API StatsWriter {
   // checked against these columns, rows appended after it.
   void reopen(const std::string& path, const std::vector<std::string>& metrics, std::uint64_t length);
   void write(const State& s, const Totals& t, double wall_s);
+  // The same file mechanics for another table (timebins.csv): a header line of one's own, and
+  // whole rows given as text (each ending in a newline).
+  void open_table(const std::string& path, const std::string& header_line);
+  void reopen_table(const std::string& path, const std::string& header_line, std::uint64_t length);
+  void write_row(const std::string& row) { append(row); }
   void flush();                                 // to the disk (fdatasync)
   std::uint64_t bytes() const { return bytes_; }  // the file's length so far
 

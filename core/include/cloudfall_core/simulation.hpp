@@ -69,7 +69,10 @@ CLOUDFALL_API ModuleSet create_modules(PreparedRun& run, Log& log);
 
 // Makes the particles (declare_fields, the initial conditions, setup) and evaluates the initial
 // state (density, u from T, derivatives); then every module's initial_report. Writes nothing.
-CLOUDFALL_API void initialise_state(ModuleSet& modules, State& state, const UnitSystem& units, Log& log);
+// individual: run.timesteps is individual (the core's time-step fields are declared, and the first
+// evaluation books the heating sources per particle).
+CLOUDFALL_API void initialise_state(ModuleSet& modules, State& state, const UnitSystem& units, Log& log,
+                                    bool individual = false);
 
 // The whole run; returns the process exit code: 0 done, 4 stopped at run.max_steps before
 // run.end_time, 128 + N stopped by signal N (SIGTERM, SIGINT, SIGUSR1) after writing a

@@ -16,6 +16,20 @@ ParamSpec run_spec() {
       .min_exclusive(0.0)
       .allow_infinity();
   s.optional<double>("dt_min", 0.0, "the run stops with an error if the step falls below this").unit("code").min(0.0);
+  s.optional<std::string>("timesteps", "global",
+                          "global: every particle on the smallest step; individual: each on the largest power-of-two "
+                          "fraction of the cycle (run.dt_max, the snapshot interval, or what is left to the next output) "
+                          "below its own limit (docs/timesteps.md)")
+      .choices({"global", "individual"});
+  s.optional<long long>("max_bins", 30,
+                        "individual steps: the most levels of halving below the cycle; a particle that needs a "
+                        "shorter step stops the run with an error")
+      .range(1, 56);
+  s.optional<long long>("timestep_limiter", 4,
+                        "individual steps: no particle's step exceeds this factor times a neighbour's, and a particle "
+                        "woken by a neighbour on a shorter step joins its new bin at once (Saitoh & Makino 2009); a "
+                        "power of two, 0 switches it off")
+      .range(0, 1024);
   // More threads than the machine has only slows a run down, and a run file is meant to move between
   // machines (a cluster node's file on a laptop): such a value is capped with a warning, not refused.
   // Beyond kMaxThreads it is a typo (libgomp cannot start 100000 threads) and an error.

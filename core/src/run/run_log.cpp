@@ -108,20 +108,27 @@ std::string StatsWriter::header(const std::vector<std::string>& metrics) const {
 }
 
 void StatsWriter::open(const std::string& path, const std::vector<std::string>& metrics) {
-  path_ = path;
   metrics_ = metrics;
+  open_table(path, header(metrics));
+}
+
+void StatsWriter::open_table(const std::string& path, const std::string& header_line) {
+  path_ = path;
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw Error("cannot write " + path + ": " + errno_text());
   bytes_ = 0;
-  append(header(metrics));
+  append(header_line);
 }
 
 void StatsWriter::reopen(const std::string& path, const std::vector<std::string>& metrics, std::uint64_t length) {
-  path_ = path;
   metrics_ = metrics;
+  reopen_table(path, header(metrics), length);
+}
+
+void StatsWriter::reopen_table(const std::string& path, const std::string& want, std::uint64_t length) {
+  path_ = path;
   fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
   if (fd_ < 0) throw Error("cannot reopen " + path + " to continue it: " + errno_text());
-  const std::string want = header(metrics);
   std::string got(want.size(), '\0');
   const ssize_t n = ::pread(fd_, got.data(), got.size(), 0);
   if (n != static_cast<ssize_t>(want.size()) || got != want)

@@ -54,7 +54,8 @@ std::vector<std::string> split_lines(const std::string& text) {
 }  // namespace
 
 RunLoop::RunLoop(PreparedRun& run, const RunOptions& options)
-    : run_(run), opts_(options), s_(std::make_unique<State>()) {}
+    : run_(run), opts_(options), s_(std::make_unique<State>()),
+      individual_(run.config.run.get<std::string>("timesteps") == "individual") {}
 
 RunLoop::~RunLoop() = default;
 
@@ -125,6 +126,10 @@ void RunLoop::stop_non_finite(const NonFiniteError& e) {
 // is flushed first so that its length on disk is the one recorded.
 void RunLoop::write_checkpoint() {
   stats_.flush();
+  if (individual_) {
+    timebins_.flush();
+    bins_.store(s_->particles);
+  }
   Checkpoint c;
   c.code_version = CLOUDFALL_VERSION;
   c.config_yaml = run_.config.resolved_yaml;
@@ -144,6 +149,10 @@ void RunLoop::write_checkpoint() {
   k.put("wall_s", wall());
   k.put("config_file", run_.config.file);
   k.put("config_dir", run_.config.dir);
+  if (individual_) {
+    k.put("cycle", bins_.cycle());
+    k.put("timebins_bytes", static_cast<long long>(timebins_.bytes()));
+  }
   std::vector<std::string> docs;
   std::vector<double> values;
   for (const auto& m : s_->metric_names()) {
@@ -187,8 +196,10 @@ void RunLoop::progress(bool force) {
   const double e = t.e_kin + t.e_therm + t.e_pot;
   std::ostringstream os;
   os << "step " << s_->step() << "  t " << fmt("%.5g", s_->time()) << "  dt " << fmt("%.3g", s_->dt()) << "  E "
-     << fmt("%.6g", e) << "  rho_max " << fmt("%.4g", t.rho_max) << "  wall " << duration(w) << "  left "
-     << duration(eta);
+     << fmt("%.6g", e) << "  rho_max " << fmt("%.4g", t.rho_max);
+  if (individual_)
+    os << "  active " << fmt("%.3g", 100 * last_active_fraction_) << "%  bins 0-" << max_bin_;
+  os << "  wall " << duration(w) << "  left " << duration(eta);
   log_.progress(os.str());
 }
 
@@ -234,10 +245,11 @@ int RunLoop::start_run() {
   for (const auto& w : cfg.warnings) log_.warn(w);  // switched-off roles' keys, "[fallback-mismatch] ..."
   ms_ = create_modules(run_, log_);
   integrator_ = ms_.first<Integrator>();
+  if (individual_) check_individual();
   StateControl::set_output_dir(*s_, dir_.string());
   t0_ = std::chrono::steady_clock::now();
   try {
-    initialise_state(ms_, *s_, run_.units, log_);
+    initialise_state(ms_, *s_, run_.units, log_, individual_);
   } catch (const NonFiniteError& e) {  // the initial state itself: the folder only for the diagnostic file
     std::error_code ec;
     fs::create_directories(dir_, ec);
@@ -246,9 +258,15 @@ int RunLoop::start_run() {
   }
   const double interval = cfg.output.get<double>("snapshot_interval");
   next_snap_ = interval > 0 ? interval : std::numeric_limits<double>::infinity();
+  if (individual_) {
+    declare_individual_metrics();
+    bins_.init(s_->particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
+               static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
+  }
   if (cfg.run.get<long long>("max_steps") > 0 && s_->time() < cfg.run.get<double>("end_time")) {
     std::string limiter;
-    (void)next_dt(&limiter);  // a run that cannot take its first step writes nothing
+    if (individual_) begin_cycle();  // every particle's first step, or the refusal
+    else (void)next_dt(&limiter);    // a run that cannot take its first step writes nothing
   }
 
   std::error_code ec;
@@ -260,6 +278,7 @@ int RunLoop::start_run() {
   log_.open_file((dir_ / "run.log").string());
   write_file_atomically(dir_ / "config.resolved.yaml", cfg.resolved_yaml);
   stats_.open((dir_ / "stats.csv").string(), s_->metric_names());
+  if (individual_) timebins_.open_table((dir_ / "timebins.csv").string(), timebins_header());
   log_row();
   write_snapshot();
   {
@@ -297,6 +316,16 @@ int RunLoop::resume_run(const fs::path& dir, OutputLock lock, const std::string&
   s.log = &log_;
   StateControl::set_output_dir(s, dir_.string());
   for (const auto& [name, mod] : ms_.all()) stage(name, "declare_fields", s, [&] { mod->declare_fields(s.particles); });
+  if (individual_) {
+    check_individual();
+    if (!k.has("cycle"))
+      throw Error(checkpoint_path + " was written by a run with run.timesteps: global; resume it with global steps "
+                  "(or start a new run with individual ones)");
+    declare_time_step_fields(s.particles);
+  } else if (k.has("cycle")) {
+    throw Error(checkpoint_path + " was written by a run with run.timesteps: individual; resume it with individual "
+                "steps (or start a new run with global ones)");
+  }
   adopt_particles(particles, s.particles, checkpoint_path);
   s.eos = ms_.first<Eos>();
   s.cooling = ms_.first<Cooling>();
@@ -315,6 +344,7 @@ int RunLoop::resume_run(const fs::path& dir, OutputLock lock, const std::string&
   StateControl::set_dt(s, k.real("dt"));
   StateControl::set_step(s, k.integer("step"));
   StateControl::set_radiated(s, k.real("e_rad"), k.real("e_rad_last_step"));
+  if (individual_) declare_individual_metrics();
   const std::vector<std::string> names = split_lines(c.metrics.text("names"));
   const std::vector<std::string> docs = split_lines(c.metrics.text("docs"));
   const std::vector<double>& values = c.metrics.reals("values");
@@ -346,11 +376,22 @@ int RunLoop::resume_run(const fs::path& dir, OutputLock lock, const std::string&
   log_.open_file((dir_ / "run.log").string(), /*append=*/true);
   write_file_atomically(dir_ / "config.resolved.yaml", cfg.resolved_yaml);
   stats_.reopen((dir_ / "stats.csv").string(), s.metric_names(), static_cast<std::uint64_t>(k.integer("stats_bytes")));
+  if (individual_) {
+    timebins_.reopen_table((dir_ / "timebins.csv").string(), timebins_header(),
+                           static_cast<std::uint64_t>(k.integer("timebins_bytes")));
+    bins_.init(s.particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
+               static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
+    cycle_start_ = s.time();
+    const double d = cycle_length();
+    bins_.begin_cycle(d > 0 ? d : k.real("cycle"));
+    bins_.load(s.particles);
+  }
   last_checkpoint_wall_ = wall();
   return loop();
 }
 
 int RunLoop::loop() {
+  if (individual_) return loop_individual();
   const RunConfig& cfg = run_.config;
   RunSignals signals;
   const double end = cfg.run.get<double>("end_time");
@@ -395,12 +436,21 @@ int RunLoop::loop() {
     }
     if (checkpoint_every > 0 && wall() - last_checkpoint_wall_ >= checkpoint_every) write_checkpoint();
   }
+  return finish_run(s.step() % log_every != 0);
+}
+
+int RunLoop::finish_run(bool need_row) {
+  const RunConfig& cfg = run_.config;
+  const double end = cfg.run.get<double>("end_time");
+  const long long max_steps = cfg.run.get<long long>("max_steps");
+  State& s = *s_;
   // The final checkpoint holds the state before the end-of-run row and snapshot, so that a resume
   // extending the run (--set run.end_time=...) rewrites neither.
   write_checkpoint();
-  if (s.step() % log_every != 0) log_row();
+  if (need_row) log_row();
   if (!wrote_last_) write_snapshot();
   stats_.flush();
+  if (individual_) timebins_.flush();
   for (const auto& [name, mod] : ms_.all()) stage(name, "finish", s, [&] { mod->finish(s); });
   Totals t = compute_totals(s, integrator_->diagnostic_view());
   const double e = t.e_kin + t.e_therm + t.e_pot;

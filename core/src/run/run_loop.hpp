@@ -12,6 +12,7 @@
 #include "cloudfall_core/run_log.hpp"
 #include "cloudfall_core/simulation.hpp"
 #include "output_folder.hpp"
+#include "time_bins.hpp"
 
 namespace cloudfall::core {
 
@@ -39,6 +40,17 @@ class RunLoop {
   int resume_run(const std::filesystem::path& dir, OutputLock lock, const std::string& checkpoint_path,
                  Checkpoint checkpoint, Particles particles);
   int loop();
+  int finish_run(bool need_row);
+  // Individual time steps (run_loop_individual.cpp).
+  void check_individual() const;
+  void declare_individual_metrics();
+  double cycle_length() const;
+  void assign_bins(bool everyone);
+  void begin_cycle();
+  void run_cycle();
+  void record_cycle();
+  std::string timebins_header() const;
+  int loop_individual();
   double next_dt(std::string* limiter);
   SnapshotMeta snapshot_meta() const;
   void write_snapshot();
@@ -71,6 +83,18 @@ class RunLoop {
   double progress_interval_ = 2;
   bool show_progress_ = true;
   std::chrono::steady_clock::time_point t0_;
+  // Individual time steps.
+  bool individual_ = false;
+  TimeBins bins_;
+  std::vector<double> limits_[particle_type_count];
+  StatsWriter timebins_;
+  double cycle_start_ = 0;
+  int max_bin_ = 0;
+  long long woken_ = 0;
+  double last_active_fraction_ = 1;
+  struct {
+    MetricHandle substeps, updates, active, woken, max_bin, cycle;
+  } metrics_;
 };
 
 }  // namespace cloudfall::core

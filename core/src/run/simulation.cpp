@@ -18,6 +18,7 @@
 #include "memory_estimate.hpp"
 #include "run_loop.hpp"
 #include "thread_limit.hpp"
+#include "time_bins.hpp"
 
 namespace fs = std::filesystem;
 
@@ -104,10 +105,11 @@ ModuleSet create_modules(PreparedRun& run, Log& log) {
   return ms;
 }
 
-void initialise_state(ModuleSet& ms, State& s, const UnitSystem& units, Log& log) {
+void initialise_state(ModuleSet& ms, State& s, const UnitSystem& units, Log& log, bool individual) {
   s.units = units;
   s.log = &log;
   for (const auto& [name, mod] : ms.all()) stage(name, "declare_fields", s, [&] { mod->declare_fields(s.particles); });
+  if (individual) declare_time_step_fields(s.particles);
   check_memory(ms, s.particles);  // refuses a run that cannot fit, before anything is allocated
   // A builder for each section: it numbers from one above every ID made so far, so a section that
   // keeps IDs of its own (a snapshot's) never meets a later section's numbering.
@@ -123,6 +125,11 @@ void initialise_state(ModuleSet& ms, State& s, const UnitSystem& units, Log& log
   log.info("particles: " + std::to_string(s.particles.size()) + "; units: M = " + fmt("%.4g", s.units.mass_g) +
            " g, R = " + fmt("%.4g", s.units.length_cm) + " cm, tau = " + fmt("%.4g", s.units.time_s / constants::year) +
            " yr");
+  if (individual) {
+    ActiveSet everyone;  // the first evaluation: every particle, bins not yet given
+    everyone.individual = true;
+    StateControl::set_active(s, everyone);
+  }
   CoreDriver driver(ms);
   driver.initialise(s);
   for (const auto& [name, mod] : ms.all()) stage(name, "initial_report", s, [&] { mod->initial_report(s, log); });

@@ -4,6 +4,8 @@
 #include <cloudfall/plugin.hpp>
 #include <cloudfall/roles/integrator.hpp>
 
+#include "block_steps.hpp"
+
 #include <array>
 #include <string>
 #include <type_traits>
@@ -91,6 +93,19 @@ class PredictorCorrector final : public Integrator {
 
   double dt_factor() const override { return scale_; }
 
+  // Individual time steps: the kick-drift-kick form (block_steps.hpp). Nothing of it needs saving:
+  // checkpoints fall on full synchronisations, where every particle's step has just ended.
+  bool supports_individual_steps() const override { return true; }
+  void open_steps(State& s, Driver&) override { blocks_.open(s); }
+  void drift(State& s, Driver& d, double dt) override {
+    blocks_.drift(s, d.evolves_energy(), dt);
+    d.after_drift(s);
+  }
+  void close_steps(State& s, Driver& d) override { blocks_.close(s, d); }
+  void shorten_step(State& s, ParticleType t, std::size_t i, double dt_old, double dt_new, double elapsed) override {
+    blocks_.shorten(s, t, i, dt_old, dt_new, elapsed);
+  }
+
   // Checkpoints: the midpoint arrays behind diagnostic_view(), which the stats.csv row and the
   // progress line of the step just taken read (empty before the first step), for the gas and for
   // every other type. The start-of-step velocities and energies (v0x_, u0_, Buffers::v0) are
@@ -175,6 +190,7 @@ class PredictorCorrector final : public Integrator {
   double scale_;
   std::vector<double> v0x_, v0y_, v0z_, xm_, ym_, zm_, vmx_, vmy_, vmz_, um_, u0_;
   Buffers buffers_[particle_type_count];
+  BlockSteps blocks_;
 };
 
 }  // namespace cloudfall::plugins
