@@ -3,7 +3,8 @@ real SIGTERM and continued with `cloudfall resume` writes the same snapshots (ev
 bit for bit) and the same stats.csv rows (wall-clock columns aside) as the same run left alone, at
 1 and 2 threads. The combinations are the paper configs' (configs/paper: SPH with global h and
 multigrid gravity, isothermal or molecular + H2/CO cooling, both diagnostics) plus an adiabatic
-collapse with adaptive SPH and direct gravity and a periodic lattice shock tube.
+collapse with adaptive SPH and direct gravity, a collapse with individual time steps (adaptive SPH,
+tree gravity) and a periodic lattice shock tube.
 
 usage: resume_identity.py CLOUDFALL WORK_DIR [NAME ...]"""
 import os
@@ -36,6 +37,12 @@ CONFIGS = {
     "hydro: {plugin: sph, smoothing: adaptive, neighbours: 40}\n"
     "gravity: {plugin: direct, softening_mode: smoothing_length}\n"
     "diagnostics:\n  - {plugin: jeans_monitor, neighbours: 40, interval_steps: 2}\n",
+    "individual_collapse": "run: {end_time: 0.3, seed: 3, dt_max: 0.05, timesteps: individual}\n" + UNITS +
+    "output: {snapshot_interval: 0.05, checkpoint_every: 0}\n"
+    "initial_conditions: {plugin: sphere, particles: 800, temperature: 32 K, omega: 0.2, profile: inverse_r}\n"
+    "eos: {plugin: ideal_gas, gamma: 1.6666666666666667, mu: 2.33}\n"
+    "hydro: {plugin: sph, smoothing: adaptive, neighbours: 40}\n"
+    "gravity: {plugin: tree}\n",
     "sod_tube": "run: {end_time: 0.06, seed: 1}\n"
     "output: {snapshot_interval: 0.02, checkpoint_every: 0}\n"
     "initial_conditions:\n"
@@ -84,6 +91,9 @@ def main():
             fail.check(rt.compare_stats(os.path.join(ref, "stats.csv"), os.path.join(cut, "stats.csv")) == "",
                        "%s: stats.csv differs: %s" % (tag, rt.compare_stats(os.path.join(ref, "stats.csv"),
                                                                              os.path.join(cut, "stats.csv"))))
+            if "individual" in CONFIGS[name]:  # the bin occupancy of every cycle as well
+                diff = rt.compare_stats(os.path.join(ref, "timebins.csv"), os.path.join(cut, "timebins.csv"))
+                fail.check(diff == "", "%s: timebins.csv differs: %s" % (tag, diff))
             d = rt.compare_snapshots(ref, cut)
             fail.check(d == "", "%s: snapshots differ: %s" % (tag, d))
             with open(os.path.join(cut, "run.log")) as f:

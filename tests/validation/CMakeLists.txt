@@ -29,3 +29,7 @@ target_include_directories(test_finite_stop PRIVATE ${PROJECT_SOURCE_DIR}/core/i
 if(TARGET cloudfall_fixtures)
   add_dependencies(test_finite_stop cloudfall_fixtures)
 endif()
+
+# Individual time steps (issue 12): the Sedov blast with and without the limiter, against global steps.
+cloudfall_add_test(test_validation_timesteps SOURCES test_individual_steps.cpp validation_support.cpp LABELS validation)
+target_include_directories(test_validation_timesteps PRIVATE ${PROJECT_SOURCE_DIR}/core/include)

@@ -78,4 +78,19 @@ std::vector<double> lagrangian_radii(const cloudfall::Particles& p, const std::v
   return out;
 }
 
+double peak_radius(const cloudfall::Particles& p, double w) {
+  std::vector<double> m(50, 0.0), mrho(50, 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
+    const std::size_t b = static_cast<std::size_t>(r / w);
+    if (b >= m.size()) continue;
+    m[b] += p.m[i];
+    mrho[b] += p.m[i] * p.rho[i];
+  }
+  std::size_t best = 0;
+  for (std::size_t b = 0; b < m.size(); ++b)
+    if (m[b] > 0 && mrho[b] / m[b] > mrho[best] / std::max(m[best], 1e-300)) best = b;
+  return (static_cast<double>(best) + 0.5) * w;
+}
+
 }  // namespace validation

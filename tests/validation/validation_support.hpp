@@ -22,4 +22,8 @@ cloudfall::Particles read_particles(const std::string& path, double* time = null
 // The radius enclosing each mass fraction f (about the centre of mass).
 std::vector<double> lagrangian_radii(const cloudfall::Particles& p, const std::vector<double>& fractions);
 
+// The radius of the densest shell about the origin: the mass-weighted density in radial bins of
+// width w (the Sedov blast's shock).
+double peak_radius(const cloudfall::Particles& p, double w = 0.01);
+
 }  // namespace validation

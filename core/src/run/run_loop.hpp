@@ -42,7 +42,7 @@ class RunLoop {
   int loop();
   int finish_run(bool need_row);
   // Individual time steps (run_loop_individual.cpp).
-  void check_individual() const;
+  void check_individual();
   void declare_individual_metrics();
   double cycle_length() const;
   void assign_bins(bool everyone);

@@ -37,11 +37,15 @@ bool needs_individual_support(const LoadedModule& lm) {
 }  // namespace
 
 // Refuses, before anything is computed, a run whose modules or limiter cannot do individual steps.
-void RunLoop::check_individual() const {
+void RunLoop::check_individual() {
   const RunConfig& cfg = run_.config;
   const long long f = cfg.run.get<long long>("timestep_limiter");
   if (f != 0 && (f < 2 || (f & (f - 1)) != 0))
     cfg.run.error("timestep_limiter", "must be a power of two (2, 4, 8, ...) or 0 (off), not " + std::to_string(f));
+  if (!std::isfinite(cfg.run.get<double>("dt_max")) && !(cfg.output.get<double>("snapshot_interval") > 0))
+    log_.warn(cfg.file + ": run.timesteps: individual with neither run.dt_max nor output.snapshot_interval: the whole "
+              "run is one cycle, so stats.csv gets its rows, and a signal its checkpoint, only at the end; set "
+              "run.dt_max to the interval at which every particle should be synchronised");
   for (const auto& lm : ms_.modules)
     if (needs_individual_support(lm) && !lm.get()->supports_individual_steps())
       throw ConfigError(cfg.file + ": run.timesteps: individual: " + lm.role + " plugin '" + lm.name() +
