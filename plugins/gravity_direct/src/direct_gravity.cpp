@@ -69,27 +69,48 @@ void DirectGravity::accelerations(State& s) {
   in.mode = mode_;
   in.eps_fixed = softening_;
   in.G = 1.0;  // code units (docs/physics/initial_conditions.md §1)
+  active_.gather(s);
+  if (!active_.all()) {  // individual time steps: the active particles' rows only
+    in.rows = active_.index().data();
+    in.n_rows = active_.index().size();
+  }
   const auto t0 = std::chrono::steady_clock::now();
   direct_gravity::direct_sum(in, gx_.data(), gy_.data(), gz_.data(), phi_.data());
   const auto t1 = std::chrono::steady_clock::now();
-  massive_.add_gravity(p, gx_.data(), gy_.data(), gz_.data(), phi_.data());
+  active_.add_gravity(massive_, p, gx_.data(), gy_.data(), gz_.data(), phi_.data());  // active ones only
   // The time step of gravity_time_step.hpp over every massive particle, from this evaluation's
   // gravitational accelerations, with ε_i the particle's own softening length: the kernel's h, half
   // its support (the force is Newtonian beyond 2 ε; docs/physics/gravity.md §4).
+  // Individual time steps: each particle's value from its own last evaluation.
   const bool per_particle = mode_ == SofteningMode::SmoothingLength;
-  dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(),
-                                                                              per_particle ? eps_.data() : nullptr,
-                                                                              softening_));
+  steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), per_particle ? eps_.data() : nullptr, softening_);
+  if (active_.all())
+    dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(),
+                                                                                per_particle ? eps_.data() : nullptr,
+                                                                                softening_));
+  else
+    dt_limit_ = steps_.dt_limit(dt_accuracy_);
   s.set_metric(seconds_metric_, std::chrono::duration<double>(t1 - t0).count());
   s.set_metric(dt_metric_, dt_limit_);
 }
 
 double DirectGravity::dt_limit(const State&) const { return dt_limit_; }
 
-// Checkpoints: the time-step limit of the last evaluation, which dt_limit returns at the start of
-// the next step. The softening lengths and accelerations are scratch, rebuilt by every evaluation.
-void DirectGravity::save_state(ModuleState& record) const { record.put("dt_limit", dt_limit_); }
+void DirectGravity::dt_limits(const State& s, ParticleType type, double* limit) const {
+  steps_.lower(s, type, dt_accuracy_, dt_limit_, limit);
+}
 
-void DirectGravity::restore_state(const ModuleState& record) { dt_limit_ = record.real("dt_limit"); }
+// Checkpoints: the time-step limit of the last evaluation, which dt_limit returns at the start of
+// the next step, and (individual time steps) each particle's criterion for dt_limits. The softening
+// lengths and accelerations are scratch, rebuilt by every evaluation.
+void DirectGravity::save_state(ModuleState& record) const {
+  record.put("dt_limit", dt_limit_);
+  steps_.save(record);
+}
+
+void DirectGravity::restore_state(const ModuleState& record) {
+  dt_limit_ = record.real("dt_limit");
+  steps_.restore(record);
+}
 
 }  // namespace cloudfall::plugins

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "direct_sum.hpp"
+#include "gravity_active.hpp"
 
 namespace cloudfall::plugins {
 
@@ -21,6 +22,11 @@ class DirectGravity final : public Gravity {
   void setup(State& state) override;
   void accelerations(State& state) override;
   double dt_limit(const State& state) const override;
+  // Individual time steps: (2 η ε_i / |g_i|)^½ of each active particle's own last evaluation.
+  void dt_limits(const State& state, ParticleType type, double* limit) const override;
+  // With some particles inactive, a and phi are computed for the active ones only (every massive
+  // particle a source, at its current position): cost ∝ active × N.
+  bool supports_individual_steps() const override { return true; }
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
 
@@ -34,6 +40,8 @@ class DirectGravity final : public Gravity {
   double dt_limit_ = std::numeric_limits<double>::infinity();  // that limit at the last evaluation
   std::vector<double> eps_, gx_, gy_, gz_, phi_;  // scratch
   MassiveParticles massive_;
+  gravity_active::ActiveMassive active_;
+  gravity_active::GravitySteps steps_;
   MetricHandle seconds_metric_, dt_metric_;
 };
 

@@ -39,9 +39,9 @@ CF_ALWAYS_INLINE inline Inverses symmetric_inverses(double r2, double ei, double
 #define CF_DIRECT_CLONES
 #endif
 
-// Rows [i0, i1) in Fixed mode.
+// Rows [r0, r1) of the field points (row r is particle rows[r], or r without a row list) in Fixed mode.
 CF_DIRECT_CLONES
-void rows_fixed(const DirectSumInput& in, std::size_t i0, std::size_t i1, double* gx, double* gy, double* gz,
+void rows_fixed(const DirectSumInput& in, std::size_t r0, std::size_t r1, double* gx, double* gy, double* gz,
                 double* phi) {
   const double* __restrict x = in.x;
   const double* __restrict y = in.y;
@@ -49,7 +49,8 @@ void rows_fixed(const DirectSumInput& in, std::size_t i0, std::size_t i1, double
   const double* __restrict m = in.m;
   const std::size_t n = in.n;
   const double einv = 1.0 / in.eps_fixed;
-  for (std::size_t i = i0; i < i1; ++i) {
+  for (std::size_t r = r0; r < r1; ++r) {
+    const std::size_t i = in.rows ? in.rows[r] : r;
     const double xi = x[i], yi = y[i], zi = z[i];
     double sx = 0, sy = 0, sz = 0, sp = 0;
 #pragma omp simd reduction(+ : sx, sy, sz, sp)
@@ -72,9 +73,9 @@ void rows_fixed(const DirectSumInput& in, std::size_t i0, std::size_t i1, double
   }
 }
 
-// Rows [i0, i1) in SmoothingLength mode.
+// The same in SmoothingLength mode.
 CF_DIRECT_CLONES
-void rows_symmetric(const DirectSumInput& in, std::size_t i0, std::size_t i1, double* gx, double* gy,
+void rows_symmetric(const DirectSumInput& in, std::size_t r0, std::size_t r1, double* gx, double* gy,
                     double* gz, double* phi) {
   const double* __restrict x = in.x;
   const double* __restrict y = in.y;
@@ -82,7 +83,8 @@ void rows_symmetric(const DirectSumInput& in, std::size_t i0, std::size_t i1, do
   const double* __restrict m = in.m;
   const double* __restrict eps = in.eps;
   const std::size_t n = in.n;
-  for (std::size_t i = i0; i < i1; ++i) {
+  for (std::size_t r = r0; r < r1; ++r) {
+    const std::size_t i = in.rows ? in.rows[r] : r;
     const double xi = x[i], yi = y[i], zi = z[i], ei = eps[i];
     double sx = 0, sy = 0, sz = 0, sp = 0;
 #pragma omp simd reduction(+ : sx, sy, sz, sp)
@@ -110,12 +112,13 @@ void rows_symmetric(const DirectSumInput& in, std::size_t i0, std::size_t i1, do
 
 void direct_sum(const DirectSumInput& in, double* gx, double* gy, double* gz, double* phi) {
   constexpr std::size_t block = 16;  // rows per scheduling unit
-  const long long nblocks = static_cast<long long>((in.n + block - 1) / block);
+  const std::size_t n_rows = in.rows ? in.n_rows : in.n;
+  const long long nblocks = static_cast<long long>((n_rows + block - 1) / block);
   const bool fixed = in.mode == SofteningMode::Fixed;
 #pragma omp parallel for schedule(dynamic, 4)
   for (long long b = 0; b < nblocks; ++b) {
     const std::size_t i0 = static_cast<std::size_t>(b) * block;
-    const std::size_t i1 = std::min(in.n, i0 + block);
+    const std::size_t i1 = std::min(n_rows, i0 + block);
     if (fixed)
       rows_fixed(in, i0, i1, gx, gy, gz, phi);
     else

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace cloudfall::direct_gravity {
@@ -11,7 +12,8 @@ enum class SofteningMode {
   SmoothingLength  // ε_ij = ½(ε_i + ε_j), ε_i = factor × h_i
 };
 
-// Sources and field points are the same N particles (structure of arrays).
+// The sources are N particles (structure of arrays); the field points are the same particles, or
+// the subset rows[0..n_rows) of them (individual time steps: the active ones).
 struct DirectSumInput {
   const double* x = nullptr;
   const double* y = nullptr;
@@ -22,10 +24,14 @@ struct DirectSumInput {
   SofteningMode mode = SofteningMode::Fixed;
   double eps_fixed = 0;         // Fixed mode
   double G = 1;
+  const std::uint32_t* rows = nullptr;  // field points (ascending indices), or null for all n
+  std::size_t n_rows = 0;
 };
 
 // Overwrites gx, gy, gz with the gravitational acceleration and phi with the specific potential (the
-// particle's own term excluded). Each output has n entries. Uses the threads of the enclosing OpenMP setting.
+// particle's own term excluded) of each field point; each output has n entries, of which only the
+// field points' are written. A field point's result does not depend on which others are computed.
+// Uses the threads of the enclosing OpenMP setting.
 void direct_sum(const DirectSumInput& in, double* gx, double* gy, double* gz, double* phi);
 
 }  // namespace cloudfall::direct_gravity
