@@ -302,50 +302,14 @@ TEST_CASE("direct gravity: the time step counts the other particle types, with t
 
 // Individual time steps: an evaluation for ~20% of the particles gives them the full evaluation's a
 // and phi bit for bit (each row is the same sum over every source in the same order, whichever rows
-// are computed) and leaves the others' a and phi bit for bit as they were.
+// are computed) and leaves the others' a and phi bit for bit as they were; the per-particle limits'
+// minimum is dt_limit exactly (the criterion is monotone in |g|/eps).
 TEST_CASE("direct gravity: individual time steps: active particles get the full evaluation's a and phi, bit for bit",
           "[gravity_direct]") {
   for (const std::string mode : {"fixed", "smoothing_length"}) {
     INFO("softening_mode " << mode);
-    State s;
-    testing::clustered_cloud(s.particles, 3000, 4, 6, 17);
-    testing::ActiveSelection sel;
-    sel.install_all(s);
     DirectGravity g = make_direct({{"softening_mode", mode}});
     CHECK(g.supports_individual_steps());
-    g.setup(s);
-    g.accelerations(s);
-    const ParticleType types[] = {ParticleType::Gas, ParticleType::Sink, ParticleType::DarkMatter};
-    std::vector<testing::GravityFields> full;
-    std::vector<std::vector<double>> limit_full;
-    double min_limit = std::numeric_limits<double>::infinity();
-    for (ParticleType t : types) {
-      full.emplace_back(s.particles.of(t));
-      limit_full.emplace_back(s.particles.of(t).size(), std::numeric_limits<double>::infinity());
-      g.dt_limits(s, t, limit_full.back().data());
-      for (double d : limit_full.back()) min_limit = std::min(min_limit, d);
-    }
-    CHECK(min_limit == g.dt_limit(s));  // exact: the criterion is monotone in |g|/eps
-
-    sel.select(ParticleType::Gas, s.particles.size(), [](std::size_t i) { return i % 5 == 2; });
-    sel.select(ParticleType::Sink, 4, [](std::size_t i) { return i == 1; });
-    sel.select(ParticleType::DarkMatter, 6, [](std::size_t i) { return i % 3 == 0; });
-    sel.install(s);
-    std::vector<testing::GravityFields> before;
-    for (ParticleType t : types) {
-      testing::prepare_active_evaluation(s.particles.of(t), sel.mask(t));
-      before.emplace_back(s.particles.of(t));
-    }
-    g.accelerations(s);
-    for (std::size_t k = 0; k < 3; ++k) {
-      INFO("type " << particle_type_name(types[k]));
-      CHECK(testing::gravity_mismatches(s.particles.of(types[k]), sel.mask(types[k]), full[k], before[k]) == 0);
-      // The active particles' limits are the full evaluation's; the others' entries are not written.
-      std::vector<double> limit(s.particles.of(types[k]).size(), std::numeric_limits<double>::infinity());
-      g.dt_limits(s, types[k], limit.data());
-      for (std::size_t i = 0; i < limit.size(); ++i)
-        CHECK(limit[i] == (sel.mask(types[k])[i] ? limit_full[k][i] : std::numeric_limits<double>::infinity()));
-    }
-    CHECK(g.dt_limit(s) == min_limit);  // every particle's last value, here all from the same positions
+    CHECK(testing::check_active_gravity(g, 3000, 17).problems() == "");
   }
 }

@@ -7,11 +7,14 @@
 #include <cloudfall/state.hpp>
 #include <cloudfall_core/state_control.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -136,6 +139,78 @@ inline void prepare_active_evaluation(ParticleSet& q, const std::vector<std::uin
     q.az[i] = 2 * v;
     q.phi[i] = mask[i] ? 0.0 : -v;
   }
+}
+
+// The individual-steps check of a gravity module g on a clustered_cloud of n_gas gas particles, 4
+// sinks and 6 dark-matter particles (g.setup is called): a full evaluation with every particle
+// active; then one with about 20% of each type active, after prepare_active_evaluation.
+struct ActiveGravityReport {
+  std::size_t mismatches = 0;        // particles whose a or phi differ bit for bit from what they should be
+  std::size_t limit_mismatches = 0;  // dt_limits entries that differ from the full evaluation's (active) or
+                                     // were written (inactive)
+  double min_limit = 0;              // the smallest dt_limits entry of the full evaluation
+  double dt_limit = 0;               // dt_limit after the full evaluation
+  double dt_limit_active = 0;        // dt_limit after the active one
+  std::size_t active = 0, total = 0;
+  // What is wrong ("" when nothing): the active fraction outside (1/6, 1/4), any mismatch, the
+  // limits' minimum not dt_limit exactly, or dt_limit changed (the positions did not move).
+  std::string problems() const {
+    std::string out;
+    auto add = [&](bool bad, const std::string& what) {
+      if (bad) out += (out.empty() ? "" : "; ") + what;
+    };
+    add(6 * active <= total || 4 * active >= total, std::to_string(active) + " of " + std::to_string(total) + " active");
+    add(mismatches != 0, std::to_string(mismatches) + " particles with another a or phi");
+    add(limit_mismatches != 0, std::to_string(limit_mismatches) + " dt_limits entries differ");
+    add(!same_bits(min_limit, dt_limit), "min dt_limits != dt_limit");
+    add(!same_bits(dt_limit_active, dt_limit), "dt_limit changed by the active evaluation");
+    return out;
+  }
+};
+
+template <class Gravity>
+ActiveGravityReport check_active_gravity(Gravity& g, std::size_t n_gas, unsigned seed) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  State s;
+  clustered_cloud(s.particles, n_gas, 4, 6, seed);
+  g.setup(s);
+  const ParticleType types[] = {ParticleType::Gas, ParticleType::Sink, ParticleType::DarkMatter};
+  ActiveSelection sel;
+  sel.install_all(s);
+  g.accelerations(s);
+  ActiveGravityReport r;
+  r.min_limit = inf;
+  std::vector<GravityFields> full, before;
+  std::vector<std::vector<double>> limit_full;
+  for (ParticleType t : types) {
+    full.emplace_back(s.particles.of(t));
+    limit_full.emplace_back(s.particles.of(t).size(), inf);
+    g.dt_limits(s, t, limit_full.back().data());
+    for (double d : limit_full.back()) r.min_limit = std::min(r.min_limit, d);
+  }
+  r.dt_limit = g.dt_limit(s);
+  for (ParticleType t : types) {
+    const std::size_t n = s.particles.of(t).size();
+    sel.select(t, n, [&](std::size_t i) { return t == ParticleType::Gas ? i % 5 == 2 : i % 3 == 1; });
+    r.active += sel.index(t).size();
+    r.total += n;
+  }
+  sel.install(s);
+  for (ParticleType t : types) {
+    prepare_active_evaluation(s.particles.of(t), sel.mask(t));
+    before.emplace_back(s.particles.of(t));
+  }
+  g.accelerations(s);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ParticleSet& q = s.particles.of(types[k]);
+    r.mismatches += gravity_mismatches(q, sel.mask(types[k]), full[k], before[k]);
+    std::vector<double> limit(q.size(), inf);
+    g.dt_limits(s, types[k], limit.data());
+    for (std::size_t i = 0; i < limit.size(); ++i)
+      if (!same_bits(limit[i], sel.mask(types[k])[i] ? limit_full[k][i] : inf)) ++r.limit_mismatches;
+  }
+  r.dt_limit_active = g.dt_limit(s);
+  return r;
 }
 
 }  // namespace cloudfall::testing
