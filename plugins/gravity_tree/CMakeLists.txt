@@ -5,7 +5,7 @@ set_source_files_properties(src/tree_walk.cpp PROPERTIES COMPILE_OPTIONS "-fno-m
 
 cloudfall_add_plugin(cf_gravity_tree
   SOURCES src/tree_walk.cpp src/tree_gravity.cpp src/plugin.cpp
-  LIBRARIES OpenMP::OpenMP_CXX)
+  LIBRARIES OpenMP::OpenMP_CXX cloudfall_gravity_active)
 
 # Benchmark (not a test): tree build and walk at N = 1e4, 1e5, 1e6 for three density profiles, and the
 # accuracy against direct summation at N = 32k (docs/benchmarks.md "Tree gravity").
@@ -23,7 +23,7 @@ if(CLOUDFALL_BUILD_TESTS OR NOT DEFINED CLOUDFALL_BUILD_TESTS)
   cloudfall_add_test(test_gravity_tree
     SOURCES tests/test_tree_gravity.cpp src/tree_walk.cpp src/tree_gravity.cpp
             ${PROJECT_SOURCE_DIR}/tests/validation/validation_support.cpp
-    LIBRARIES OpenMP::OpenMP_CXX
+    LIBRARIES OpenMP::OpenMP_CXX cloudfall_gravity_active cloudfall_active_testing
     PLUGINS cf_gravity_tree cf_gravity_direct cf_hydro_sph cf_eos_ideal_gas cf_ic_random_sphere
             cf_integrator_predictor_corrector)
   target_include_directories(test_gravity_tree PRIVATE src ${PROJECT_SOURCE_DIR}/tests/validation

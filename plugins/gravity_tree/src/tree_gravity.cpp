@@ -114,35 +114,54 @@ void TreeGravity::accelerations(State& s) {
   }
   tree_gravity::WalkOptions opt = options_;
   opt.a_old = relative_ && a_old_.size() == n ? a_old_.data() : nullptr;  // none yet (or the set changed): geometric
-  solver_.compute(in, opt, gx_.data(), gy_.data(), gz_.data(), phi_.data());
+  active_.gather(s);  // individual time steps: the active particles only
+  solver_.compute(in, opt, gx_.data(), gy_.data(), gz_.data(), phi_.data(), active_.mask());
   if (relative_) {
-    a_old_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) a_old_[i] = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]);
+    auto magnitude = [&](std::size_t i) { a_old_[i] = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]); };
+    if (active_.all() || a_old_.size() != n) {
+      a_old_.resize(n);  // (after a change of the count, the inactive entries are refreshed at their next evaluation)
+      for (std::size_t i = 0; i < n; ++i) magnitude(i);
+    } else {
+      for (std::uint32_t i : active_.index()) magnitude(i);
+    }
   }
-  massive_.add_gravity(p, gx_.data(), gy_.data(), gz_.data(), phi_.data());
+  active_.add_gravity(massive_, p, gx_.data(), gy_.data(), gz_.data(), phi_.data());
   // The time step of gravity_time_step.hpp over every massive particle, from this evaluation's
   // gravitational accelerations, with ε_i the particle's own softening length (docs/physics/gravity.md §4).
-  dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(),
-                                                                              adaptive ? eps_.data() : nullptr,
-                                                                              options_.eps_fixed));
+  // Individual time steps: each particle's value from its own last evaluation.
+  steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), adaptive ? eps_.data() : nullptr, options_.eps_fixed);
+  if (active_.all())
+    dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(),
+                                                                                adaptive ? eps_.data() : nullptr,
+                                                                                options_.eps_fixed));
+  else
+    dt_limit_ = steps_.dt_limit(dt_accuracy_);
   const auto& st = solver_.stats();
+  const double points = static_cast<double>(st.field_points);
   s.set_metric(seconds_metric_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  s.set_metric(interactions_metric_, n ? (st.node_interactions + st.pair_interactions) / static_cast<double>(n) : 0.0);
+  s.set_metric(interactions_metric_, points > 0 ? (st.node_interactions + st.pair_interactions) / points : 0.0);
   s.set_metric(dt_metric_, dt_limit_);
 }
 
 double TreeGravity::dt_limit(const State&) const { return dt_limit_; }
 
+void TreeGravity::dt_limits(const State& s, ParticleType type, double* limit) const {
+  steps_.lower(s, type, dt_accuracy_, dt_limit_, limit);
+}
+
 // Checkpoints: the time-step limit of the last evaluation, which dt_limit returns at the start of the
-// next step, and (relative criterion) the accelerations' magnitudes the next walk opens nodes by. The
-// tree, lists and softening lengths are rebuilt by every evaluation.
+// next step, (relative criterion) the accelerations' magnitudes the next walk opens nodes by, and
+// (individual time steps) each particle's criterion for dt_limits. The tree, lists and softening
+// lengths are rebuilt by every evaluation.
 void TreeGravity::save_state(ModuleState& record) const {
   record.put("dt_limit", dt_limit_);
   if (relative_) record.put("a_old", a_old_);
+  steps_.save(record);
 }
 
 void TreeGravity::restore_state(const ModuleState& record) {
   dt_limit_ = record.real("dt_limit");
+  steps_.restore(record);
   a_old_ = relative_ && record.has("a_old") ? record.reals("a_old") : std::vector<double>{};
 }
 

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "gravity_active.hpp"
 #include "tree_walk.hpp"
 
 namespace cloudfall::plugins {
@@ -22,6 +23,11 @@ class TreeGravity final : public Gravity {
   void setup(State& state) override;
   void accelerations(State& state) override;
   double dt_limit(const State& state) const override;
+  // Individual time steps: (2 η ε_i / |g_i|)^½ of each active particle's own last evaluation.
+  void dt_limits(const State& state, ParticleType type, double* limit) const override;
+  // With some particles inactive, the tree is built over every massive particle and only the
+  // groups holding an active one are walked, for the active ones only.
+  bool supports_individual_steps() const override { return true; }
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
 
@@ -37,6 +43,8 @@ class TreeGravity final : public Gravity {
   std::vector<double> a_old_;  // relative: |g| of every massive particle at the last evaluation (massive order)
   std::vector<double> eps_, gx_, gy_, gz_, phi_;               // scratch
   MassiveParticles massive_;
+  gravity_active::ActiveMassive active_;
+  gravity_active::GravitySteps steps_;
   tree_gravity::TreeGravitySolver solver_;
   MetricHandle seconds_metric_, dt_metric_, interactions_metric_;
 };

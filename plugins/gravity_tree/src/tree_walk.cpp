@@ -106,13 +106,15 @@ struct Points {
   const double *x, *y, *z, *m, *einv, *gas, *zo;
 };
 
-// Points [k0, k1) of one group: the near pairs, then the multipoles. Fixed softening: one ε (einv_fixed).
+// Points [k0, k1) of one group (only those with act[k] != 0 when act is given): the near pairs, then
+// the multipoles. Fixed softening: one ε (einv_fixed).
 // Adaptive: the pair potential ½[φ(r, ε_i) + φ(r, ε_j)] and its force, plus the correction term between
 // gas particles (gravity.md eq. 5.6):
 //   a_i += (G/2) Σ_j m_j [ (ζ_i/Ω_i) W'(r, h_i)/r + (ζ_j/Ω_j) W'(r, h_j)/r ] d.
 template <bool Adaptive>
-CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, std::uint32_t k0, std::uint32_t k1,
-                                      double einv_fixed, double G, double* gx, double* gy, double* gz, double* phi) {
+CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0,
+                                      std::uint32_t k1, double einv_fixed, double G, double* gx, double* gy, double* gz,
+                                      double* phi) {
   const double* __restrict x = l.x.data();
   const double* __restrict y = l.y.data();
   const double* __restrict z = l.z.data();
@@ -123,6 +125,7 @@ CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, std::uint
   const std::size_t nn = l.n_near;
   const double rinv0 = 1.0 / std::sqrt(min_r2);
   for (std::uint32_t k = k0; k < k1; ++k) {
+    if (act && !act[k]) continue;
     const double xi = P.x[k], yi = P.y[k], zi = P.z[k];
     const double ei = Adaptive ? P.einv[k] : einv_fixed;
     const double zoi = Adaptive ? P.zo[k] : 0.0, gi = Adaptive ? P.gas[k] : 0.0;
@@ -159,15 +162,15 @@ CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, std::uint
 }
 
 CF_TREE_CLONES
-void interact_fixed(const Lists& l, const Points& P, std::uint32_t k0, std::uint32_t k1, double einv, double G,
-                    double* gx, double* gy, double* gz, double* phi) {
-  interact<false>(l, P, k0, k1, einv, G, gx, gy, gz, phi);
+void interact_fixed(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0, std::uint32_t k1,
+                    double einv, double G, double* gx, double* gy, double* gz, double* phi) {
+  interact<false>(l, P, act, k0, k1, einv, G, gx, gy, gz, phi);
 }
 
 CF_TREE_CLONES
-void interact_adaptive(const Lists& l, const Points& P, std::uint32_t k0, std::uint32_t k1, double G, double* gx,
-                       double* gy, double* gz, double* phi) {
-  interact<true>(l, P, k0, k1, 0.0, G, gx, gy, gz, phi);
+void interact_adaptive(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0, std::uint32_t k1,
+                       double G, double* gx, double* gy, double* gz, double* phi) {
+  interact<true>(l, P, act, k0, k1, 0.0, G, gx, gy, gz, phi);
 }
 
 // Points [k0, k1) of one group: Σ_j m_j ∂W(r, h_i)/∂h_i over the gas (own point included: the density
@@ -310,7 +313,7 @@ void TreeGravitySolver::adaptive_terms(const WalkOptions& opt) {
 }
 
 void TreeGravitySolver::compute(const Sources& in, const WalkOptions& opt, double* gx, double* gy, double* gz,
-                                double* phi) {
+                                double* phi, const std::uint8_t* active) {
   stats_ = WalkStats{};
   const std::size_t n = in.n;
   const bool adaptive = opt.softening == Softening::Adaptive;
@@ -382,8 +385,27 @@ void TreeGravitySolver::compute(const Sources& in, const WalkOptions& opt, doubl
     a_old_s_.resize(n);
     for (std::size_t k = 0; k < n; ++k) a_old_s_[k] = opt.a_old[order[k]];
   }
+  // Individual time steps: the active mask in sorted order, and only the groups holding an active point.
+  const std::uint8_t* act = nullptr;
+  std::vector<std::uint32_t> walked;
+  const std::vector<std::uint32_t>* to_walk = &groups_;
+  stats_.field_points = n;
+  if (active) {
+    active_s_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) active_s_[k] = active[order[k]] != 0;
+    act = active_s_.data();
+    stats_.field_points = 0;
+    for (std::uint32_t id : groups_) {
+      const TreeNode& g = tree_.node(id);
+      const auto a = static_cast<std::size_t>(std::count(act + g.first, act + g.first + g.count, std::uint8_t{1}));
+      if (a) walked.push_back(id);
+      stats_.field_points += a;
+    }
+    to_walk = &walked;
+  }
   lists_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
   stats_.groups = groups_.size();
+  stats_.groups_walked = to_walk->size();
   stats_.build_seconds = seconds_since(t0);
 
   if (adaptive) {
@@ -394,24 +416,28 @@ void TreeGravitySolver::compute(const Sources& in, const WalkOptions& opt, doubl
 
   t0 = std::chrono::steady_clock::now();
   const Points P{tree_.xs(), tree_.ys(), tree_.zs(), tree_.ms(), einv_s_.data(), gas_s_.data(), zo_s_.data()};
-  const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(groups_.size());
+  const std::vector<std::uint32_t>& walk_groups = *to_walk;
+  const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(walk_groups.size());
   double nodes_total = 0, pairs_total = 0;
 #pragma omp parallel reduction(+ : nodes_total, pairs_total)
   {
     Lists& l = lists_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(dynamic, 4)
     for (std::ptrdiff_t gi = 0; gi < ng; ++gi) {
-      const std::uint32_t id = groups_[static_cast<std::size_t>(gi)];
+      const std::uint32_t id = walk_groups[static_cast<std::size_t>(gi)];
       const TreeNode& g = tree_.node(id);
       walk(id, opt, false, l);
       if (adaptive)
-        interact_adaptive(l, P, g.first, g.first + g.count, opt.G, gx_s_.data(), gy_s_.data(), gz_s_.data(),
+        interact_adaptive(l, P, act, g.first, g.first + g.count, opt.G, gx_s_.data(), gy_s_.data(), gz_s_.data(),
                           phi_s_.data());
       else
-        interact_fixed(l, P, g.first, g.first + g.count, 1.0 / opt.eps_fixed, opt.G, gx_s_.data(), gy_s_.data(),
-                       gz_s_.data(), phi_s_.data());
-      nodes_total += static_cast<double>(g.count) * static_cast<double>(l.n_nodes);
-      pairs_total += static_cast<double>(g.count) * static_cast<double>(l.n_near);
+        interact_fixed(l, P, act, g.first, g.first + g.count, 1.0 / opt.eps_fixed, opt.G, gx_s_.data(),
+                       gy_s_.data(), gz_s_.data(), phi_s_.data());
+      const double points =
+          act ? static_cast<double>(std::count(act + g.first, act + g.first + g.count, std::uint8_t{1}))
+              : static_cast<double>(g.count);
+      nodes_total += points * static_cast<double>(l.n_nodes);
+      pairs_total += points * static_cast<double>(l.n_near);
     }
   }
   tree_.scatter(gx_s_.data(), gx);

@@ -62,13 +62,20 @@ struct WalkStats {
   double node_interactions = 0;  // multipole terms summed over field points
   double pair_interactions = 0;  // softened pairs summed over field points (own pair included)
   std::size_t groups = 0;
+  std::size_t groups_walked = 0;  // groups holding a field point (all of them without an active set)
+  std::size_t field_points = 0;   // points computed
 };
 
 class TreeGravitySolver {
  public:
   // Overwrites gx, gy, gz with the acceleration and phi with the potential of each source (original
   // order; own term excluded). Throws Error for a non-positive softening or density in adaptive mode.
-  void compute(const Sources& in, const WalkOptions& opt, double* gx, double* gy, double* gz, double* phi);
+  // With `active` (n entries, original order; individual time steps) only the points with
+  // active[i] != 0 are computed (the others' outputs are left unspecified): the tree is built over
+  // every source, only the groups holding an active point are walked, and each active point's
+  // result is bit for bit the one of a full evaluation (the same group, lists and sums).
+  void compute(const Sources& in, const WalkOptions& opt, double* gx, double* gy, double* gz, double* phi,
+               const std::uint8_t* active = nullptr);
 
   const WalkStats& stats() const { return stats_; }
   const Tree& tree() const { return tree_; }
@@ -108,6 +115,7 @@ class TreeGravitySolver {
   std::vector<double> zo_;
   std::vector<double> fixed_eps_;
   std::vector<double> a_old_s_;  // relative criterion: |a_old| in sorted order (empty: geometric)
+  std::vector<std::uint8_t> active_s_;  // individual time steps: the active mask in sorted order
   std::vector<Lists> lists_;  // one per thread
 };
 

@@ -21,6 +21,7 @@
 #include "tree_gravity.hpp"
 #include "tree_walk.hpp"
 #include "validation_support.hpp"
+#include "active_selection.hpp"
 
 using namespace cloudfall;
 using cloudfall::plugins::TreeGravity;
@@ -463,4 +464,21 @@ TEST_CASE("tree gravity: adaptive softening with a global-h hydro is warned abou
   INFO(text.substr(0, 2000));
   CHECK(text.find("every gas particle has the same h") != std::string::npos);
   CHECK(text.find("give gravity.softening a length") != std::string::npos);
+}
+
+// Individual time steps: the tree is built over every particle at the same positions, so each group,
+// its lists and each point's sums are those of the full evaluation: the active particles' a and phi
+// are bit for bit the full evaluation's; the others' are untouched bit for bit; the per-particle
+// limits' minimum is dt_limit exactly. Only the groups holding an active particle are walked.
+TEST_CASE("tree gravity: individual time steps: active particles get the full evaluation's a and phi, bit for bit",
+          "[gravity_tree]") {
+  for (const long long group : {64LL, 8LL}) {
+    INFO("group_size " << group);
+    TreeGravity g = make_tree({{"group_size", group}});
+    CHECK(g.supports_individual_steps());
+    const testing::ActiveGravityReport r = testing::check_active_gravity(g, 4000, 23);
+    CHECK(r.problems() == "");
+    CHECK(g.solver().stats().field_points == r.active);
+    CHECK(g.solver().stats().groups_walked <= g.solver().stats().groups);
+  }
 }
