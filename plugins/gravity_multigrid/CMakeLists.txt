@@ -12,7 +12,7 @@ set(_mg_numerics
 
 cloudfall_add_plugin(cf_gravity_multigrid
   SOURCES ${_mg_numerics} src/multigrid_plugin.cpp src/plugin_entry.cpp
-  LIBRARIES OpenMP::OpenMP_CXX)
+  LIBRARIES OpenMP::OpenMP_CXX cloudfall_gravity_active)
 
 # Benchmark (not a test): time per solve, work, accuracy, speed-up over direct summation, scaling.
 add_executable(cf_bench_multigrid bench/bench_multigrid.cpp ${_mg_numerics})
@@ -31,6 +31,6 @@ if(CLOUDFALL_BUILD_TESTS OR NOT DEFINED CLOUDFALL_BUILD_TESTS)
   # The plugin wrapper: parameter spec, construction, metrics.
   cloudfall_add_test(test_gravity_multigrid_plugin
     SOURCES tests/test_plugin.cpp src/multigrid_plugin.cpp ${_mg_numerics}
-    LIBRARIES OpenMP::OpenMP_CXX)
+    LIBRARIES OpenMP::OpenMP_CXX cloudfall_gravity_active cloudfall_active_testing)
   target_include_directories(test_gravity_multigrid_plugin PRIVATE src)
 endif()

@@ -97,7 +97,7 @@ void MassAssigner::assign(Grid3D& rho, std::size_t n, const std::uint32_t* idx, 
 
 void interpolate_field4(const Grid3D& g, const std::vector<double>& field4, std::size_t n, const std::uint32_t* idx,
                         const double* x, const double* y, const double* z, double* ax, double* ay, double* az,
-                        double* phi, bool accumulate, const std::uint32_t* order) {
+                        double* phi, bool accumulate, const std::uint32_t* order, const std::uint8_t* active) {
   const double invH = 1.0 / g.H;
   const std::ptrdiff_t sy = 4 * g.sy(), sz = 4 * g.sz();
   const int nx = g.nx, ny = g.ny, nz = g.nz;
@@ -106,6 +106,7 @@ void interpolate_field4(const Grid3D& g, const std::vector<double>& field4, std:
   for (std::size_t o = 0; o < n; ++o) {
     const std::size_t q = order ? order[o] : o;
     const std::size_t p = idx ? idx[q] : q;
+    if (active && !active[p]) continue;
     const double sx_ = (x[p] - g.x0) * invH, sy_ = (y[p] - g.y0) * invH, sz_ = (z[p] - g.z0) * invH;
     if (!(sx_ >= 1.0 && sx_ < nx - 2.0 && sy_ >= 1.0 && sy_ < ny - 2.0 && sz_ >= 1.0 && sz_ < nz - 2.0)) {
       bad = true;

@@ -52,8 +52,10 @@ class MassAssigner {
 // Interpolate a 4-component field (gx, gy, gz, φ interleaved per vertex, grid geometry from geom) to the
 // particles with the weights (A1). Writes (or adds, if accumulate) the accelerations; writes phi.
 // order (optional, n entries): visit positions q = order[o] in that order (MassAssigner::order()).
+// active (optional, indexed like x): only the particles with active[p] != 0 (individual time steps).
 void interpolate_field4(const Grid3D& geom, const std::vector<double>& field4, std::size_t n, const std::uint32_t* idx,
                         const double* x, const double* y, const double* z, double* ax, double* ay, double* az,
-                        double* phi, bool accumulate, const std::uint32_t* order = nullptr);
+                        double* phi, bool accumulate, const std::uint32_t* order = nullptr,
+                        const std::uint8_t* active = nullptr);
 
 }  // namespace cloudfall::mg

@@ -103,7 +103,7 @@ void MultigridGravity::select_outliers(std::size_t n, const double* x, const dou
 
 void MultigridGravity::direct_outliers(std::size_t n, const double* x, const double* y, const double* z,
                                        const double* m, const double* h, double G, double* ax, double* ay,
-                                       double* az, double* phi) {
+                                       double* az, double* phi, const std::uint8_t* active) {
   // Plummer-softened Newtonian pair terms, ε = ½(h_i + h_j) (0 without h): the outliers are far from
   // everything else by construction, so the softening only matters between two close outliers.
   const std::size_t no = outer_.size();
@@ -123,6 +123,7 @@ void MultigridGravity::direct_outliers(std::size_t n, const double* x, const dou
 #pragma omp parallel for schedule(static)
   for (std::size_t q = 0; q < ni; ++q) {
     const std::size_t i = inner_[q];
+    if (active && !active[i]) continue;
     double gx = 0, gy = 0, gz = 0, ph = 0;
     for (std::size_t o = 0; o < no; ++o) pair(i, outer_[o], gx, gy, gz, ph);
     ax[i] += gx;
@@ -134,6 +135,7 @@ void MultigridGravity::direct_outliers(std::size_t n, const double* x, const dou
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t o = 0; o < no; ++o) {
     const std::size_t i = outer_[o];
+    if (active && !active[i]) continue;
     double gx = 0, gy = 0, gz = 0, ph = 0;
     for (std::size_t j = 0; j < n; ++j)
       if (j != i) pair(i, j, gx, gy, gz, ph);
@@ -151,7 +153,8 @@ void MultigridGravity::direct_outliers(std::size_t n, const double* x, const dou
 }
 
 SolveStats MultigridGravity::compute(std::size_t n, const double* x, const double* y, const double* z, const double* m,
-                                     const double* h, double G, double* ax, double* ay, double* az, double* phi) {
+                                     const double* h, double G, double* ax, double* ay, double* az, double* phi,
+                                     const std::uint8_t* active) {
   SolveStats st;
   const auto t_start = Clock::now();
   if (n == 0) return st;
@@ -417,7 +420,8 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
       }
   }
   // The assigner's last sort is the fine grid's (planes of the longest axis): visit particles in that order.
-  interpolate_field4(phis_, field4_, ni, idx, x, y, z, ax, ay, az, phi, s_.accumulate, assigner_.order().data());
+  interpolate_field4(phis_, field4_, ni, idx, x, y, z, ax, ay, az, phi, s_.accumulate, assigner_.order().data(),
+                     active);
   if (s_.subtract_self_potential) {
     // φ_p −= φ_self(p) = −G m_p K(t_p)/H (self_potential.hpp): phi then holds the other particles' potential.
     const SelfPotential& sp = self_potential_table(s_.deconvolve);
@@ -425,6 +429,7 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < ni; ++k) {
       const std::size_t p = P(k);
+      if (active && !active[p]) continue;
       const double sx = (x[p] - fo[0]) * invH, sy = (y[p] - fo[1]) * invH, sz = (z[p] - fo[2]) * invH;
       phi[p] += G * m[p] * sp.K(sx - std::floor(sx), sy - std::floor(sy), sz - std::floor(sz)) * invH;
     }
@@ -432,7 +437,7 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   st.t_forces = seconds_since(t0);
   if (!outer_.empty()) {
     t0 = Clock::now();
-    direct_outliers(n, x, y, z, m, h, G, ax, ay, az, phi);
+    direct_outliers(n, x, y, z, m, h, G, ax, ay, az, phi, active);
     st.t_direct = seconds_since(t0);
   }
   st.t_total = seconds_since(t_start);

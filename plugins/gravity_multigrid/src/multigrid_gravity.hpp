@@ -86,8 +86,11 @@ class MultigridGravity {
 
   // Accelerations (ax, ay, az; overwritten, or added to if settings().accumulate) and potential phi of n
   // particles. h may be null unless sizing = cell_width_over_h (it also softens the outliers' direct terms).
+  // With `active` (n entries; individual time steps) the solve is the same (every particle's mass on
+  // the grid) and only the particles with active[i] != 0 get a and phi (the others' are not written).
   SolveStats compute(std::size_t n, const double* x, const double* y, const double* z, const double* m,
-                     const double* h, double G, double* ax, double* ay, double* az, double* phi);
+                     const double* h, double G, double* ax, double* ay, double* az, double* phi,
+                     const std::uint8_t* active = nullptr);
 
   // The fine grid's potential (after the solve, before the sharpening filter) and its geometry.
   const Grid3D& fine_potential() const { return phi_f_; }
@@ -105,7 +108,8 @@ class MultigridGravity {
 
   void select_outliers(std::size_t n, const double* x, const double* y, const double* z);
   void direct_outliers(std::size_t n, const double* x, const double* y, const double* z, const double* m,
-                       const double* h, double G, double* ax, double* ay, double* az, double* phi);
+                       const double* h, double G, double* ax, double* ay, double* az, double* phi,
+                       const std::uint8_t* active);
 };
 
 // Check settings; throws std::invalid_argument naming the offending field.

@@ -173,22 +173,35 @@ void MultigridGravityModule::accelerations(State& s) {
   gx_.resize(n);
   gy_.resize(n);
   gz_.resize(n);
-  last_ = gravity_.compute(n, massive_.x, massive_.y, massive_.z, massive_.m, massive_.h, 1.0 /* G, code units */,
-                           gx_.data(), gy_.data(), gz_.data(), massive_.phi);
-  double *ax = massive_.ax, *ay = massive_.ay, *az = massive_.az;
+  active_.gather(s);
   const double *gx = gx_.data(), *gy = gy_.data(), *gz = gz_.data();
-  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+  if (active_.all()) {
+    last_ = gravity_.compute(n, massive_.x, massive_.y, massive_.z, massive_.m, massive_.h, 1.0 /* G, code units */,
+                             gx_.data(), gy_.data(), gz_.data(), massive_.phi);
+    double *ax = massive_.ax, *ay = massive_.ay, *az = massive_.az;
+    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    ax[i] += gx[i];
-    ay[i] += gy[i];
-    az[i] += gz[i];
+    for (std::ptrdiff_t i = 0; i < sn; ++i) {
+      ax[i] += gx[i];
+      ay[i] += gy[i];
+      az[i] += gz[i];
+    }
+    massive_.scatter(p);
+  } else {  // individual time steps: the same solve, a and phi for the active particles only
+    phi_.resize(n);
+    last_ = gravity_.compute(n, massive_.x, massive_.y, massive_.z, massive_.m, massive_.h, 1.0 /* G, code units */,
+                             gx_.data(), gy_.data(), gz_.data(), phi_.data(), active_.mask());
+    active_.add_gravity(massive_, p, gx, gy, gz, phi_.data());
   }
-  massive_.scatter(p);
   // The time step of gravity_time_step.hpp over every massive particle with ε = H: the grid's
   // resolution length, since mass assignment and interpolation spread each particle with the M4
-  // kernel of h = H, as `direct` does with its ε (docs/physics/gravity.md §4).
-  dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx, gy, gz, nullptr, last_.H));
+  // kernel of h = H, as `direct` does with its ε (docs/physics/gravity.md §4). Individual time
+  // steps: each particle's value from its own last evaluation (with the H of that solve).
+  steps_.record(s, active_, gx, gy, gz, nullptr, last_.H);
+  if (active_.all())
+    dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx, gy, gz, nullptr, last_.H));
+  else
+    dt_limit_ = steps_.dt_limit(dt_accuracy_);
   s.set_metric(metrics_.dt, dt_limit_);
   ++solves_;
   sum_work_ += last_.work_fine_sweeps;
@@ -221,6 +234,10 @@ void MultigridGravityModule::accelerations(State& s) {
 }
 
 double MultigridGravityModule::dt_limit(const State&) const { return dt_limit_; }
+
+void MultigridGravityModule::dt_limits(const State& s, ParticleType type, double* limit) const {
+  steps_.lower(s, type, dt_accuracy_, dt_limit_, limit);
+}
 
 void MultigridGravityModule::finish(State& s) {
   if (!s.log || solves_ == 0) return;
@@ -279,7 +296,7 @@ auto solve_reals(Stats& st) {
 // wall_clock.* (docs/design.md). Nothing here feeds the next solve: each solve places both boxes
 // afresh around the particles and starts from zero (full multigrid on the coarse cube, its
 // interpolation on the fine box), so no grid or previous solution needs saving; the accelerations
-// kept beside the limit are scratch.
+// kept beside the limit are scratch. Individual time steps: each particle's criterion for dt_limits.
 void MultigridGravityModule::save_state(ModuleState& record) const {
   record.put("solves", solves_);
   record.put("unconverged", unconverged_);
@@ -292,6 +309,7 @@ void MultigridGravityModule::save_state(ModuleState& record) const {
   for (const auto& [key, v] : solve_reals(last_)) record.put(key, *v);
   record.put("last.converged", last_.converged);
   record.put("last.outliers", static_cast<long long>(last_.outliers));
+  steps_.save(record);
 }
 
 void MultigridGravityModule::restore_state(const ModuleState& record) {
@@ -306,6 +324,7 @@ void MultigridGravityModule::restore_state(const ModuleState& record) {
   for (const auto& [key, v] : solve_reals(last_)) *v = record.real(key);
   last_.converged = record.flag("last.converged");
   last_.outliers = static_cast<std::size_t>(record.integer("last.outliers"));
+  steps_.restore(record);
 }
 
 }  // namespace cloudfall::plugins

@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "gravity_active.hpp"
 #include "multigrid_gravity.hpp"
 
 namespace cloudfall::plugins {
@@ -24,6 +25,11 @@ class MultigridGravityModule final : public Gravity {
   void accelerations(State& state) override;
   void finish(State& state) override;
   double dt_limit(const State& state) const override;
+  // Individual time steps: (2 η H / |g_i|)^½ of each active particle's own last evaluation.
+  void dt_limits(const State& state, ParticleType type, double* limit) const override;
+  // With some particles inactive, the grid solve is the same (every particle's mass) and only the
+  // active particles get a and phi interpolated.
+  bool supports_individual_steps() const override { return true; }
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
 
@@ -36,10 +42,13 @@ class MultigridGravityModule final : public Gravity {
   double dt_accuracy_;  // η of the time step (2 η H / |g_i|)^½; 0: no limit
   double dt_limit_ = std::numeric_limits<double>::infinity();  // that limit at the last solve
   std::vector<double> gx_, gy_, gz_;  // the last solve's accelerations (scratch, added to a)
+  std::vector<double> phi_;            // individual time steps: the potential (scratch)
   mg::SolveStats last_;
   long long solves_ = 0, unconverged_ = 0;
   double sum_work_ = 0, sum_time_ = 0, sum_cycles_ = 0;
   MassiveParticles massive_;
+  gravity_active::ActiveMassive active_;
+  gravity_active::GravitySteps steps_;
   struct Metrics {
     MetricHandle cycles_coarse, cycles_fine, work_sweeps, H, fine_cells, coarse_vertices, outliers, converged, seconds, dt;
     MetricHandle fine_origin[3], fine_n[3], coarse_origin[3];

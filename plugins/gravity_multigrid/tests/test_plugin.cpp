@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "active_selection.hpp"
 #include "multigrid_plugin.hpp"
 #include "test_helpers.hpp"
 
@@ -91,4 +92,14 @@ TEST_CASE("multigrid accelerations add to a, write phi and report metrics", "[pl
   off.setup(s);
   off.accelerations(s);
   CHECK(std::isinf(off.dt_limit(s)));
+}
+
+// Individual time steps: the grid solve takes every particle's mass at the same positions, so it is
+// the full evaluation's bit for bit, and each active particle's interpolated a and phi (a function of
+// the grid and its own position only) are the full evaluation's; the others' are untouched.
+TEST_CASE("multigrid: individual time steps: active particles get the full evaluation's a and phi, bit for bit",
+          "[plugin]") {
+  MultigridGravityModule g(resolve({{"cells", 20000LL}}), RunContext{});
+  CHECK(g.supports_individual_steps());
+  CHECK(cloudfall::testing::check_active_gravity(g, 3000, 29).problems() == "");
 }
