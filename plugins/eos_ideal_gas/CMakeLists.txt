@@ -4,6 +4,7 @@ cloudfall_add_plugin(cf_eos_ideal_gas
   LIBRARIES OpenMP::OpenMP_CXX)
 
 if(CLOUDFALL_BUILD_TESTS)
-  cloudfall_add_test(test_eos_ideal_gas SOURCES tests/test_ideal_gas_eos.cpp src/ideal_gas_eos.cpp LIBRARIES OpenMP::OpenMP_CXX)
+  cloudfall_add_test(test_eos_ideal_gas SOURCES tests/test_ideal_gas_eos.cpp src/ideal_gas_eos.cpp
+    LIBRARIES OpenMP::OpenMP_CXX cloudfall_active_testing)
   target_include_directories(test_eos_ideal_gas PRIVATE src)
 endif()

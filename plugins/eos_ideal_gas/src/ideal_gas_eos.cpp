@@ -46,11 +46,12 @@ void IdealGasEos::initialise(State& s) {
 
 void IdealGasEos::update(State& s) {
   Particles& p = s.particles;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const ActiveSet& a = s.active();  // individual time steps: the active gas only
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(a.count(ParticleType::Gas, p.size()));
   const double g1 = gamma_ - 1.0, gamma = gamma_, zeta = zeta_;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
-    const std::size_t i = static_cast<std::size_t>(si);
+    const std::size_t i = a.at(ParticleType::Gas, static_cast<std::size_t>(si));
     const double u = p.u[i];
     p.P[i] = g1 * p.rho[i] * u;
     p.cs[i] = std::sqrt(gamma * g1 * (u > 0 ? u : 0.0));  // a negative u is left for the caller to see in P

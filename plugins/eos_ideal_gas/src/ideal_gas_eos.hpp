@@ -14,7 +14,9 @@ class IdealGasEos final : public Eos {
   IdealGasEos(double gamma, double mu, double X, double Y, const UnitSystem& units);
 
   void initialise(State& s) override;
+  // Individual time steps: P, c_s and T of the active gas only.
   void update(State& s) override;
+  bool supports_individual_steps() const override { return true; }
   double u_of_T(double T, double rho) const override;
   double T_of_u(double u, double rho) const override;
   // Composition: molecular hydrogen (y = 0) with the parameters X and Y; mu is the `mu` parameter

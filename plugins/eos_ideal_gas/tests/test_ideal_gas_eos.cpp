@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "active_selection.hpp"
 #include "ideal_gas_eos.hpp"
 
 using namespace cloudfall;
@@ -95,5 +96,36 @@ TEST_CASE("ideal_gas: composition queries: molecular hydrogen with the parameter
     FAIL("X + Y > 1 was accepted");
   } catch (const ConfigError& e) {
     CHECK_THAT(e.what(), Catch::Matchers::Contains("run.yaml:7:3") && Catch::Matchers::Contains("exceeds 1"));
+  }
+}
+
+// Individual time steps: update() computes P, c_s and T of the active gas only (the same numbers as
+// a full update); the inactive particles keep theirs, bit for bit.
+TEST_CASE("ideal_gas: individual time steps: update writes the active gas only", "[eos][ideal_gas]") {
+  State s;
+  s.units = cloud_units();
+  Particles& p = s.particles;
+  const std::size_t n = 50;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.rho[i] = 1.0 + 0.1 * static_cast<double>(i);
+    p.u[i] = 0.2 + 0.01 * static_cast<double>(i);
+  }
+  IdealGasEos eos(1.4, 2.33, 0.75, 0.25, s.units);
+  CHECK(eos.supports_individual_steps());
+  eos.initialise(s);
+  eos.update(s);
+  const std::vector<double> P = p.P, cs = p.cs, T = p.T;
+  cloudfall::testing::ActiveSelection sel;
+  sel.select(ParticleType::Gas, n, [](std::size_t i) { return i % 4 == 1; });
+  sel.install(s);
+  for (std::size_t i = 0; i < n; ++i) p.P[i] = p.cs[i] = p.T[i] = -1.0;  // stale values
+  eos.update(s);
+  for (std::size_t i = 0; i < n; ++i) {
+    INFO("particle " << i);
+    const bool active = i % 4 == 1;
+    CHECK(p.P[i] == (active ? P[i] : -1.0));
+    CHECK(p.cs[i] == (active ? cs[i] : -1.0));
+    CHECK(p.T[i] == (active ? T[i] : -1.0));
   }
 }

@@ -49,11 +49,12 @@ void IsothermalEos::initialise(State& s) {
 
 void IsothermalEos::update(State& s) {
   Particles& p = s.particles;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const ActiveSet& a = s.active();  // individual time steps: the active gas only
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(a.count(ParticleType::Gas, p.size()));
   const double zeta = zeta_;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
-    const std::size_t i = static_cast<std::size_t>(si);
+    const std::size_t i = a.at(ParticleType::Gas, static_cast<std::size_t>(si));
     const double c2 = zeta * p.T[i];  // T is fixed per particle
     p.P[i] = p.rho[i] * c2;
     p.cs[i] = std::sqrt(c2);

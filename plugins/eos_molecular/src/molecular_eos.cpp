@@ -102,20 +102,25 @@ void MolecularEos::initialise(State& s) {
       p.u[i] = u_of_T(p.T[i], p.rho[i]);
     }
   }
-  update(s);
+  update_gas(s, false);
 }
 
-void MolecularEos::update(State& s) {
+void MolecularEos::update(State& s) { update_gas(s, true); }
+
+void MolecularEos::update_gas(State& s, bool active_only) {
   Particles& p = s.particles;
+  const ActiveSet& a = s.active();
+  const bool all = !active_only || a.all();
   double* y = p.data(y_field_);
   double* mu = p.data(mu_field_);
   const molecular::MolecularTable& table = *table_;
   const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
   const double P_unit = units_.pressure_dyn_cm2, v_unit = units_.velocity_cm_s;
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  const auto n = static_cast<std::ptrdiff_t>(all ? p.size() : a.of(ParticleType::Gas).count);
+  const std::uint32_t* index = all ? nullptr : a.of(ParticleType::Gas).index;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
-    const auto i = static_cast<std::size_t>(si);
+    const auto i = index ? static_cast<std::size_t>(index[si]) : static_cast<std::size_t>(si);
     const double rho = p.rho[i] * rho_unit;
     const double guess = std::isfinite(p.T[i]) ? p.T[i] : 0.0;  // last T speeds up the inversion
     const double T = table.T_of_u(p.u[i] * e_unit, rho, guess);

@@ -21,7 +21,9 @@ class MolecularEos final : public Eos {
   void declare_fields(Particles& p) override;
   void setup(State& s) override;
   void initialise(State& s) override;
+  // Individual time steps: T, P, c_s, y and mu of the active gas only.
   void update(State& s) override;
+  bool supports_individual_steps() const override { return true; }
   void finish(State& s) override;
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
@@ -41,6 +43,8 @@ class MolecularEos final : public Eos {
   static constexpr const char* out_of_range_metric = "eos.out_of_table";
 
  private:
+  // Every gas particle, or (active_only) the active ones of s.active().
+  void update_gas(State& s, bool active_only);
   std::unique_ptr<molecular::MolecularTable> table_;  // owns the atomic out-of-range counter
   UnitSystem units_;
   FieldHandle y_field_, mu_field_;
