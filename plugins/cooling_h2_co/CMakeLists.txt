@@ -14,7 +14,7 @@ if(CLOUDFALL_BUILD_TESTS)
   cloudfall_add_test(test_cooling_h2_co
     SOURCES tests/test_h2_co_cooling.cpp tests/test_cooling_table.cpp tests/test_implicit_energy.cpp
             tests/test_h2_co_cooling_plugin.cpp src/h2_co_cooling.cpp ${CF_H2_CO_PHYSICS}
-    LIBRARIES cloudfall_molecular OpenMP::OpenMP_CXX
+    LIBRARIES cloudfall_molecular OpenMP::OpenMP_CXX cloudfall_active_testing
     PLUGINS cf_eos_molecular cf_eos_isothermal cf_eos_ideal_gas)
   target_include_directories(test_cooling_h2_co PRIVATE src ${PROJECT_SOURCE_DIR}/core/include)
   # static parcel against an independent ODE integration (a few seconds)

@@ -175,13 +175,26 @@ void H2CoCooling::setup(State& s) {
 }
 
 void H2CoCooling::energy_update(State& s, const double* u_start, double dt) {
+  update_particles(s, u_start, dt, nullptr, nullptr, s.particles.size());
+}
+
+// Individual time steps: the active gas particles, each over its own step dt[i].
+void H2CoCooling::energy_update(State& s, const double* u_start, const double* dt) {
+  const ActiveSet& a = s.active();
+  const std::size_t n = a.count(ParticleType::Gas, s.particles.size());
+  update_particles(s, u_start, 0.0, dt, a.all() ? nullptr : a.of(ParticleType::Gas).index, n);
+}
+
+// The implicit update of the gas particles index[0..count) (or 0..count without an index), particle
+// i over dt_each[i] (or dt_all), and the metrics of those particles' updates.
+void H2CoCooling::update_particles(State& s, const double* u_start, double dt_all, const double* dt_each,
+                                   const std::uint32_t* index, std::size_t count) {
   if (!s.eos) throw Error("h2_co: cooling needs an equation of state (eos section)");
   const Eos& eos = *s.eos;
   Particles& p = s.particles;
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  const auto n = static_cast<std::ptrdiff_t>(count);
   const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
   const double t_unit = units_.time_s;
-  const double dt_s = dt * t_unit;
   const double nH_per_rho = hydrogen_fraction(eos) / constants::m_H;  // n_tot = rho X / m_H (ML91 sec. 4)
   long long evaluations = 0, substeps = 0, solves = 0, fallbacks = 0, unconverged = 0;
   int evaluations_max = 0, substeps_max = 0;
@@ -190,12 +203,13 @@ void H2CoCooling::energy_update(State& s, const double* u_start, double dt) {
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluations, substeps, solves, fallbacks, unconverged) \
     reduction(max : evaluations_max, substeps_max) reduction(min : t_cool_min)
   for (std::ptrdiff_t si = 0; si < n; ++si) {
-    const auto i = static_cast<std::size_t>(si);
+    const auto i = index ? static_cast<std::size_t>(index[si]) : static_cast<std::size_t>(si);
+    const double dt = dt_each ? dt_each[i] : dt_all;
     const double rho_code = p.rho[i];  // rho_half on entry (docs/physics/molecular_eos.md §9(2): u(T1) at rho_half)
     cooling::ImplicitEnergyStep step;
     step.rho = rho_code * rho_unit;
     step.n = step.rho * nH_per_rho;
-    step.dt = dt_s;
+    step.dt = dt * t_unit;
     // T0 from u at the start of the step (p.T may already hold the midpoint temperature)
     step.T0 = eos.T_of_u(u_start[i], rho_code);
     step.u_start = u_start[i] * e_unit;  // erg/g
@@ -233,22 +247,24 @@ void H2CoCooling::energy_update(State& s, const double* u_start, double dt) {
   s.set_metric(metric_unconverged_handle_, static_cast<double>(unconverged_));
 }
 
+// rho u / |Lambda - Gamma| of gas particle i in cgs (s; infinity where nothing cools).
+double H2CoCooling::particle_cooling_time_s(const Eos& eos, const Particles& p, std::size_t i) const {
+  const double rho = p.rho[i] * units_.density_g_cm3, T = p.T[i];
+  const double y = eos.atomic_fraction(T, p.rho[i]);
+  const double net = table_.rates(rho * (hydrogen_fraction(eos) / constants::m_H), T, y).total;  // as nH_per_rho
+  return net != 0.0 ? rho * p.u[i] * units_.specific_energy_erg_g / std::abs(net)
+                    : std::numeric_limits<double>::infinity();
+}
+
 double H2CoCooling::minimum_cooling_time(const State& s) const {
   if (!s.eos) return std::numeric_limits<double>::infinity();
   const Eos& eos = *s.eos;
   const Particles& p = s.particles;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
-  const double rho_unit = units_.density_g_cm3, e_unit = units_.specific_energy_erg_g;
-  const double nH_per_rho = hydrogen_fraction(eos) / constants::m_H;
   double t_min = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : t_min)
-  for (std::ptrdiff_t si = 0; si < n; ++si) {
-    const auto i = static_cast<std::size_t>(si);
-    const double rho = p.rho[i] * rho_unit, T = p.T[i];
-    const double y = eos.atomic_fraction(T, p.rho[i]);
-    const double net = table_.rates(rho * nH_per_rho, T, y).total;
-    if (net != 0.0) t_min = std::min(t_min, rho * p.u[i] * e_unit / std::abs(net));
-  }
+  for (std::ptrdiff_t si = 0; si < n; ++si)
+    t_min = std::min(t_min, particle_cooling_time_s(eos, p, static_cast<std::size_t>(si)));
   return t_min / units_.time_s;
 }
 
@@ -264,6 +280,20 @@ double H2CoCooling::cooling_time(const State& s, double T, double rho, double u)
 double H2CoCooling::dt_limit(const State& s) const {
   if (!(dt_cooling_factor_ > 0.0)) return std::numeric_limits<double>::infinity();
   return dt_cooling_factor_ * minimum_cooling_time(s);
+}
+
+// Individual time steps: dt_cooling_factor times each active particle's own cooling time (the
+// minimum over the particles is dt_limit exactly: the same numbers, a monotone map).
+void H2CoCooling::dt_limits(const State& s, ParticleType t, double* limit) const {
+  if (t != ParticleType::Gas || !(dt_cooling_factor_ > 0.0) || !s.eos) return;
+  const ActiveSet& a = s.active();
+  const auto n = static_cast<std::ptrdiff_t>(a.count(t, s.particles.size()));
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const std::size_t i = a.at(t, static_cast<std::size_t>(k));
+    const double d = dt_cooling_factor_ * (particle_cooling_time_s(*s.eos, s.particles, i) / units_.time_s);
+    if (d < limit[i]) limit[i] = d;
+  }
 }
 
 void H2CoCooling::finish(State& s) {

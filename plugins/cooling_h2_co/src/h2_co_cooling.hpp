@@ -6,6 +6,7 @@
 #include <cloudfall/roles/cooling.hpp>
 #include <cloudfall/roles/eos.hpp>
 
+#include <cstdint>
 #include <optional>
 
 #include "h2_co_cooling_table.hpp"
@@ -26,7 +27,13 @@ class H2CoCooling final : public Cooling {
   void setup(State& s) override;
   // TR-BDF2 (or eq.-5.1) sub-steps per particle (sub-cycled when dt > substep_cooling_times t_cool), OpenMP
   void energy_update(State& s, const double* u_start, double dt) override;
+  // Individual time steps: the same update for the active gas, particle i over dt[i]; the metrics
+  // describe the particles updated.
+  void energy_update(State& s, const double* u_start, const double* dt) override;
+  bool supports_individual_steps() const override { return true; }
   double dt_limit(const State& s) const override;
+  // Individual time steps: dt_cooling_factor x each active gas particle's cooling time.
+  void dt_limits(const State& s, ParticleType type, double* limit) const override;
   // rho u / |Lambda - Gamma| at (T, rho, u) [code units], y from the run's EOS (Cooling role)
   double cooling_time(const State& s, double T, double rho, double u) const override;
   void finish(State& s) override;
@@ -59,6 +66,9 @@ class H2CoCooling final : public Cooling {
                          const char* what) const;
   // min over particles of rho u / |Lambda - Gamma| [code time]
   double minimum_cooling_time(const State& s) const;
+  double particle_cooling_time_s(const Eos& eos, const Particles& p, std::size_t i) const;
+  void update_particles(State& s, const double* u_start, double dt_all, const double* dt_each,
+                        const std::uint32_t* index, std::size_t count);
 
   cooling::CoolingTable table_;
   cooling::ImplicitEnergyOptions solver_;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "active_selection.hpp"
 #include "eos_by_name.hpp"
 #include "h2_co_cooling.hpp"
 #include <cloudfall/testing.hpp>
@@ -281,4 +282,48 @@ TEST_CASE("h2_co: with the isothermal or ideal-gas EOS the gas is molecular (y =
     CHECK(cooling.cooling_time(c.s, 3000.0, rho, u) * c.s.units.time_s ==
           Approx(8.077e-23 * u * c.s.units.specific_energy_erg_g / net).epsilon(1e-12));
   }
+}
+
+// Individual time steps: the per-particle-dt overload with every dt equal gives the active particles
+// the global overload's u and T bit for bit (the same per-particle solve on the same numbers) and
+// leaves the inactive ones' alone; dt_limits' minimum is dt_limit exactly.
+TEST_CASE("h2_co: individual time steps: energy_update over per-particle steps, dt_limits", "[cooling][plugin]") {
+  plugins::H2CoCooling cooling(
+      resolve_params(plugins::H2CoCooling::describe(), {{"dt_cooling_factor", 0.5}}), context());
+  CHECK(cooling.supports_individual_steps());
+  Cloud c(60, 70.0);
+  cooling.setup(c.s);
+  Particles& p = c.s.particles;
+  const double dt = 1e5 * constants::year / c.s.units.time_s;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.u[i] *= 1.0 + 0.05 * static_cast<double>(i);  // 70 K to a few hundred K
+    p.T[i] = c.eos.T_of_u(p.u[i], p.rho[i]);
+    p.dudt[i] = (i % 2 ? 0.1 : -0.05) * p.u[i] / dt;
+  }
+  c.u_start = p.u;
+  const std::vector<double> u0 = p.u, T0 = p.T;
+
+  testing::ActiveSelection sel;
+  sel.select(ParticleType::Gas, p.size(), [](std::size_t i) { return i % 3 == 0; }, dt);
+  sel.install_all(c.s);
+  std::vector<double> limit(p.size(), std::numeric_limits<double>::infinity());
+  cooling.dt_limits(c.s, ParticleType::Gas, limit.data());
+  CHECK(*std::min_element(limit.begin(), limit.end()) == cooling.dt_limit(c.s));
+
+  cooling.energy_update(c.s, c.u_start.data(), dt);  // global overload, every particle
+  const std::vector<double> u_global = p.u, T_global = p.T;
+
+  p.u = u0;
+  p.T = T0;
+  sel.install(c.s);
+  const std::vector<double> dt_each(p.size(), dt);
+  cooling.energy_update(c.s, c.u_start.data(), dt_each.data());
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool active = sel.mask(ParticleType::Gas)[i] != 0;
+    if (!testing::same_bits(p.u[i], active ? u_global[i] : u0[i])) ++bad;
+    if (!testing::same_bits(p.T[i], active ? T_global[i] : T0[i])) ++bad;
+  }
+  CHECK(bad == 0);
+  CHECK(c.s.metric(plugins::H2CoCooling::metric_solves_mean) > 0);
 }
