@@ -44,6 +44,9 @@ class JeansMonitor final : public Diagnostics {
     log.info(b);
   }
 
+  // Individual time steps: it runs after steps and only reads the state.
+  bool supports_individual_steps() const override { return true; }
+
   void analyse(State& s, const std::string&) override {
     if (s.step() % interval_ != 0) return;
     double mf = 0;

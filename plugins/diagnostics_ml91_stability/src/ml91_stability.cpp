@@ -29,6 +29,9 @@ class Ml91Stability final : public Diagnostics {
   Ml91Stability(const Params& p, const RunContext&)
       : gamma_(p.get<double>("gamma")), mu_(p.has("mu") ? p.get<double>("mu") : 0.0), radius_(p.get<double>("radius")) {}
 
+  // Individual time steps: it runs after steps and only reads the state.
+  bool supports_individual_steps() const override { return true; }
+
   void analyse(State&, const std::string&) override {}
 
   void initial_report(const State& s, Log& log) const override {

@@ -21,11 +21,14 @@ UniformHeating::UniformHeating(const Params& p, const RunContext& ctx)
 
 void UniformHeating::heat(State& s) {
   Particles& p = s.particles;
-  const std::size_t n = p.size();
+  const ActiveSet& a = s.active();  // individual time steps: the active gas only
+  const std::size_t n = a.count(ParticleType::Gas, p.size());
   const double rate = rate_, ceiling = T_ceiling_;
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = a.at(ParticleType::Gas, k);
     if (p.T[i] < ceiling) p.dudt[i] += rate;
+  }
 }
 
 }  // namespace cloudfall::plugins

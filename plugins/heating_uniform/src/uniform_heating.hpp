@@ -12,7 +12,9 @@ class UniformHeating final : public Heating {
  public:
   static ParamSpec describe();
   UniformHeating(const Params& p, const RunContext& ctx);
+  // Individual time steps: du/dt of the active gas only.
   void heat(State& s) override;
+  bool supports_individual_steps() const override { return true; }
   double rate_code() const { return rate_; }
 
  private:
