@@ -198,7 +198,7 @@ void RunLoop::progress(bool force) {
   os << "step " << s_->step() << "  t " << fmt("%.5g", s_->time()) << "  dt " << fmt("%.3g", s_->dt()) << "  E "
      << fmt("%.6g", e) << "  rho_max " << fmt("%.4g", t.rho_max);
   if (individual_)
-    os << "  active " << fmt("%.3g", 100 * last_active_fraction_) << "%  bins 0-" << max_bin_;
+    os << "  active " << fmt("%.3g", 100 * last_active_fraction_) << "% (cycle)  bins 0-" << max_bin_;
   os << "  wall " << duration(w) << "  left " << duration(eta);
   log_.progress(os.str());
 }

@@ -91,7 +91,7 @@ class RunLoop {
   double cycle_start_ = 0;
   int max_bin_ = 0;
   long long woken_ = 0;
-  double last_active_fraction_ = 1;
+  double last_active_fraction_ = 1;  // updates / (sub-steps x particles) of the cycle so far, or the last
   struct {
     MetricHandle substeps, updates, active, woken, max_bin, cycle;
   } metrics_;

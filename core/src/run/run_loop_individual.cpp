@@ -159,7 +159,8 @@ void RunLoop::run_cycle() {
     for (const auto& t : view.type) active += t.count;
     if (view.all()) active = total;
     bins_.count_substep(active);
-    last_active_fraction_ = static_cast<double>(active) / static_cast<double>(total);
+    last_active_fraction_ = static_cast<double>(bins_.updates()) /
+                            (static_cast<double>(total) * static_cast<double>(bins_.substeps()));
     StateControl::set_step(s, s.step() + 1);
     if (bins_.at_cycle_end()) break;
     assign_bins(false);
