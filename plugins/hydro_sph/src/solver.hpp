@@ -41,6 +41,8 @@ class Solver {
   void forces(State& s);
   // Courant-with-viscosity and force criteria (docs/physics/sph.md §8).
   double dt_limit(const State& s) const;
+  // The same criteria per active gas particle i of s.active(): limit[i] = min(limit[i], dt_i).
+  void dt_limits(const State& s, double* limit) const;
 
   const DensityReport& report() const { return report_; }
   const Settings& settings() const { return settings_; }
@@ -77,6 +79,8 @@ class Solver {
   // forces.cpp
   template <bool Adaptive>
   void force_loop(State& s);
+  // timestep.cpp: the limit of particle i alone.
+  double particle_dt(const Particles& p, std::size_t i, bool have_mu) const;
   bool adaptive() const { return settings_.smoothing == Smoothing::Adaptive; }
   template <class T>
   void gather_sorted(const T* src, T* dst) const {

@@ -70,6 +70,10 @@ class SphHydro final : public Hydro {
 
   void forces(State& s) override { solver_.forces(s); }
   double dt_limit(const State& s) const override { return solver_.dt_limit(s); }
+  // Individual time steps (active_set.hpp): the Courant and force criteria per particle.
+  void dt_limits(const State& s, ParticleType t, double* limit) const override {
+    if (t == ParticleType::Gas) solver_.dt_limits(s, limit);
+  }
 
   // Checkpoints (solver.hpp restore_carried). The cell list and the sorted arrays are rebuilt by
   // every density() from the positions alone: not saved. Adaptive h_i live in particles.h.
