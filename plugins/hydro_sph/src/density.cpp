@@ -17,9 +17,10 @@ Solver::Solver(const Settings& s) : settings_(s), kernel_(s.dimensions) {
 }
 
 std::size_t Solver::bytes() const {
-  std::size_t b = cells_.bytes() + tree_.bytes() + sizeof(std::uint32_t) * count_.capacity();
+  std::size_t b = cells_.bytes() + tree_.bytes();
+  for (const auto* v : {&count_, &count_of_, &active_points_, &active_groups_}) b += sizeof(std::uint32_t) * v->capacity();
   for (const auto& c : candidates_) b += sizeof(std::uint32_t) * c.leaves.capacity();
-  for (const auto* v : {&m_, &h_, &rho_, &omega_, &vx_, &vy_, &vz_, &P_, &cs_, &u_, &mu_max_, &work_})
+  for (const auto* v : {&m_, &h_, &rho_, &omega_, &vx_, &vy_, &vz_, &P_, &cs_, &u_, &mu_max_, &work_, &omega_of_})
     b += sizeof(double) * v->capacity();
   return b;
 }
@@ -32,6 +33,28 @@ void Solver::prepare_buffers() {
 
 NeighbourBuffer& Solver::buffer() { return buffers_[static_cast<std::size_t>(omp_get_thread_num())]; }
 TreeCandidates& Solver::candidates() { return candidates_[static_cast<std::size_t>(omp_get_thread_num())]; }
+
+void Solver::select_active(const ActiveSet& a, const std::vector<Tree::index_t>* groups) {
+  const std::uint8_t* mask = a.of(ParticleType::Gas).mask;
+  const std::uint32_t* order = sorted_order();
+  if (!groups) {
+    const std::size_t n = sorted_size();
+    active_points_.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      if (mask[order[k]]) active_points_.push_back(static_cast<std::uint32_t>(k));
+    return;
+  }
+  active_groups_.clear();
+  for (const Tree::index_t g : *groups) {
+    const TreeNode& node = tree_.node(g);
+    for (std::size_t k = node.first; k < node.first + node.count; ++k) {
+      if (mask[order[k]]) {
+        active_groups_.push_back(g);
+        break;
+      }
+    }
+  }
+}
 
 void Solver::build_cells(const Particles& p, double cell_size) {
   cells_.build(p.x.data(), p.y.data(), p.z.data(), p.size(), cell_size, p.domain, settings_.dimensions);
@@ -82,25 +105,39 @@ void Solver::global_density(State& s) {
   h_global_ = h;
   report_.h = h;
 
+  const bool subset = !s.active().all();
   m_.resize(n);
-  h_.assign(n, h);
   rho_.resize(n);
   omega_.assign(n, 1.0);
   count_.resize(n);
+  count_of_.resize(n);
   cells_.gather(p.m.data(), m_.data());
+  if (subset) {  // the inactive particles keep h, rho and the count of their own last evaluation
+    h_.resize(n);
+    cells_.gather(p.h.data(), h_.data());
+    cells_.gather(p.rho.data(), rho_.data());
+    cells_.gather(count_of_.data(), count_.data());
+    select_active(s.active(), nullptr);
+  } else {
+    h_.assign(n, h);
+  }
 
   const std::uint32_t* order = cells_.order();
   const double* M = m_.data();
   const double norm = kernel_.norm(h);
-  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+  // Every sorted point, or the active ones.
+  const std::uint32_t* list = subset ? active_points_.data() : nullptr;
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(subset ? active_points_.size() : n);
   const int dims = settings_.dimensions;
 #pragma omp parallel for schedule(dynamic, 128)
   for (std::ptrdiff_t sk = 0; sk < sn; ++sk) {
-    const std::size_t k = static_cast<std::size_t>(sk);
+    const std::size_t k = list ? list[sk] : static_cast<std::size_t>(sk);
     const DensitySum sum = density_sum<false>(cells_, k, h, dims, M);
     const double rho = norm * sum.w;  // eq. 2.3
     rho_[k] = rho;
+    h_[k] = h;
     count_[k] = static_cast<std::uint32_t>(sum.count);
+    count_of_[order[k]] = count_[k];
     p.rho[order[k]] = rho;
     p.h[order[k]] = h;
   }

@@ -65,6 +65,9 @@ void Solver::force_loop(State& s) {
     }
   }
   const double *INVH = inv_h_.data(), *GN = gnorm_.data();
+  // Individual time steps: the active particles only, and the limiter when the core asks for it.
+  const ActiveSet& act = s.active();
+  const bool subset = !act.all(), limiter = act.wake != nullptr;
 
   // The pair sums of sorted particle i over the neighbours in nb (found by the caller).
   auto particle = [&](std::size_t i, const NeighbourBuffer& nb) {
@@ -130,13 +133,25 @@ void Solver::force_loop(State& s) {
       p.az[o] += az;
       p.dudt[o] = dudt + g * cond;
       mu_max_[o] = mu_max;
+      if (limiter) {  // every neighbour j of the pair sums: wake[j] >= bin(i) - limiter_levels
+        for (std::size_t q = 0; q < count; ++q) {
+          if constexpr (Adaptive) {
+            const double hj = H[J[q]], hm = hi > hj ? hi : hj;
+            if (!(R2[q] < 4.0 * hm * hm)) continue;
+          }
+          act.raise_wake(o, order[J[q]]);
+        }
+      }
   };
 
   prepare_buffers();
   if constexpr (Adaptive) {
     // Every pair with r < 2 max(h_i, h_j): the scatter-gather candidate list of i's leaf (its own 2 h
     // and every node whose 2 h_max reaches it), then collect() keeps r < max(2 h_i, 2 h_j) exactly.
-    const std::vector<Tree::index_t> leaves = tree_.groups(kTreeGroupSize);
+    const std::vector<Tree::index_t> groups = tree_.groups(kTreeGroupSize);
+    const std::uint8_t* mask = subset ? act.of(ParticleType::Gas).mask : nullptr;
+    if (subset) select_active(act, &groups);
+    const std::vector<Tree::index_t>& leaves = subset ? active_groups_ : groups;
     const std::ptrdiff_t nleaves = static_cast<std::ptrdiff_t>(leaves.size());
 #pragma omp parallel
     {
@@ -149,19 +164,22 @@ void Solver::force_loop(State& s) {
         for (std::size_t k = leaf.first; k < leaf.first + leaf.count; ++k) h_leaf = std::max(h_leaf, H[k]);
         tree_.group_candidates(leaves[static_cast<std::size_t>(l)], 2.0 * h_leaf, true, cand);
         for (std::size_t k = leaf.first; k < leaf.first + leaf.count; ++k) {
+          if (mask && !mask[order[k]]) continue;
           tree_.collect(cand, tree_.xs()[k], tree_.ys()[k], tree_.zs()[k], 2.0 * H[k], nb);
           particle(k, nb);
         }
       }
     }
   } else {
-    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+    if (subset) select_active(act, nullptr);
+    const std::uint32_t* list = subset ? active_points_.data() : nullptr;  // every point, or the active
+    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(subset ? active_points_.size() : n);
 #pragma omp parallel
     {
       NeighbourBuffer& nb = buffer();
 #pragma omp for schedule(dynamic, 128)
       for (std::ptrdiff_t sk = 0; sk < sn; ++sk) {
-        const std::size_t i = static_cast<std::size_t>(sk);
+        const std::size_t i = list ? list[sk] : static_cast<std::size_t>(sk);
         cells_.collect(i, 2.0 * H[i], nb);  // every pair with r < 2h
         particle(i, nb);
       }

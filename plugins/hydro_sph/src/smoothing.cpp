@@ -129,13 +129,30 @@ void Solver::adaptive_density(State& s) {
   rho_.resize(n);
   omega_.resize(n);
   count_.resize(n);
+  const bool subset = !s.active().all();
+  if (subset) {
+    // The inactive particles keep rho, Omega and the count of their own last evaluation (their h
+    // is the guess, from particles.h); the active ones' are overwritten below.
+    if (omega_of_.size() != n)
+      throw Error("sph: an evaluation of the active particles only, without a full evaluation before it");
+    tree_.gather(p.rho.data(), rho_.data());
+    tree_.gather(omega_of_.data(), omega_.data());
+    tree_.gather(count_of_.data(), count_.data());
+  } else {
+    omega_of_.resize(n);
+    count_of_.resize(n);
+  }
 
   const std::uint32_t* order = tree_.order();
   const double* M = m_.data();
   const double tol = settings_.h_tolerance;
   const int max_it = settings_.h_max_iterations;
   const CubicSpline& W = kernel_;
-  const std::vector<Tree::index_t> leaves = tree_.groups(kTreeGroupSize);
+  const std::vector<Tree::index_t> groups = tree_.groups(kTreeGroupSize);
+  // Individual time steps: only the groups holding an active particle, and only those particles.
+  const std::uint8_t* mask = subset ? s.active().of(ParticleType::Gas).mask : nullptr;
+  if (subset) select_active(s.active(), &groups);
+  const std::vector<Tree::index_t>& leaves = subset ? active_groups_ : groups;
   const std::ptrdiff_t nleaves = static_cast<std::ptrdiff_t>(leaves.size());
   long long unconverged = 0, iterations_max = 0;
   prepare_buffers();
@@ -151,6 +168,7 @@ void Solver::adaptive_density(State& s) {
       for (std::size_t k = k0; k < k1; ++k) h_leaf = std::max(h_leaf, h_[k]);
       tree_.group_candidates(leaves[static_cast<std::size_t>(l)], 2.0 * h_leaf * kTreeMargin, false, cand);
       for (std::size_t k = k0; k < k1; ++k) {
+        if (mask && !mask[order[k]]) continue;
         double hk = h_[k];
         double h_eval = hk;  // the h of the last sum: rho, h and Omega are kept together
         double lo = 0, hi = std::numeric_limits<double>::infinity();
@@ -194,6 +212,8 @@ void Solver::adaptive_density(State& s) {
         rho_[k] = rho_sum;
         omega_[k] = 1.0 + hk / (d * rho_sum) * drho_dh;  // Omega_i (grad-h)
         count_[k] = count;
+        omega_of_[order[k]] = omega_[k];
+        count_of_[order[k]] = count;
         p.rho[order[k]] = rho_sum;
         p.h[order[k]] = hk;
       }

@@ -8,6 +8,11 @@
 // docs/tree.md). Inputs are gathered into contiguous scratch arrays once per stage, each particle i
 // sums over its neighbours in a fixed order (gather), results are written back to the particle
 // store at i's original index.
+//
+// Individual time steps (active_set.hpp): when s.active() is not all(), density() and forces() still
+// rebuild the cell list or tree over every gas particle at the current positions, but compute and
+// write only for the active ones, and skip the cells' points and the tree's leaves without one; the
+// others enter the sums as neighbours with their stored h, rho, P, c_s and Omega.
 #pragma once
 
 #include <cloudfall/neighbours.hpp>
@@ -34,10 +39,12 @@ class Solver {
  public:
   explicit Solver(const Settings& s);
 
-  // Fills rho and h (and Omega internally) at the current positions.
+  // Fills rho and h (and Omega internally) at the current positions (of the active gas particles
+  // of s.active() only, when not all()).
   void density(State& s);
-  // Reads P, cs (from the EOS), adds the hydro acceleration to a, sets dudt. Needs density() first
-  // at the same positions.
+  // Reads P, cs (from the EOS), adds the hydro acceleration to a, sets dudt (of the active gas
+  // particles only, when not all()), and runs the time-step limiter when s.active().wake is set.
+  // Needs density() first at the same positions.
   void forces(State& s);
   // Courant-with-viscosity and force criteria (docs/physics/sph.md §8).
   double dt_limit(const State& s) const;
@@ -79,6 +86,9 @@ class Solver {
   // forces.cpp
   template <bool Adaptive>
   void force_loop(State& s);
+  // Individual time steps: the sorted points of the active gas particles (active_points_), and in
+  // adaptive mode the groups among `groups` that hold one (active_groups_).
+  void select_active(const ActiveSet& a, const std::vector<Tree::index_t>* groups);
   // timestep.cpp: the limit of particle i alone.
   double particle_dt(const Particles& p, std::size_t i, bool have_mu) const;
   bool adaptive() const { return settings_.smoothing == Smoothing::Adaptive; }
@@ -103,6 +113,12 @@ class Solver {
   std::vector<std::uint32_t> count_;
   std::vector<double> inv_h_, gnorm_;  // adaptive forces: 1/h and sigma/h^(d+2), sorted
   std::vector<double> mu_max_;  // original order: max_j |mu_ij| of the last forces()
+  // Original order, each particle's values from its own last density() (individual time steps:
+  // an inactive neighbour's Omega, and its neighbour count for the report).
+  std::vector<double> omega_of_;
+  std::vector<std::uint32_t> count_of_;
+  std::vector<std::uint32_t> active_points_;  // sorted points of the active particles, ascending
+  std::vector<Tree::index_t> active_groups_;  // adaptive: the groups holding an active particle
   std::vector<double> work_;    // per-sample / per-particle scratch
   std::vector<NeighbourBuffer> buffers_;  // one per OpenMP thread
   std::vector<TreeCandidates> candidates_;  // one per OpenMP thread (adaptive mode)

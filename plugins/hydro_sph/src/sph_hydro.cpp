@@ -70,7 +70,9 @@ class SphHydro final : public Hydro {
 
   void forces(State& s) override { solver_.forces(s); }
   double dt_limit(const State& s) const override { return solver_.dt_limit(s); }
-  // Individual time steps (active_set.hpp): the Courant and force criteria per particle.
+  // Individual time steps (active_set.hpp): density and forces for the active gas particles only,
+  // the limiter in forces, the Courant and force criteria per particle.
+  bool supports_individual_steps() const override { return true; }
   void dt_limits(const State& s, ParticleType t, double* limit) const override {
     if (t == ParticleType::Gas) solver_.dt_limits(s, limit);
   }
