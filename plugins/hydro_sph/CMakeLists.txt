@@ -20,9 +20,9 @@ target_include_directories(cf_hydro_sph PRIVATE src)
 if(CLOUDFALL_BUILD_TESTS)
   cloudfall_add_test(test_hydro_sph
     SOURCES tests/test_kernel.cpp tests/test_neighbours.cpp tests/test_density.cpp tests/test_forces.cpp
-            tests/test_brute_force.cpp $<TARGET_OBJECTS:cf_hydro_sph_physics>
+            tests/test_brute_force.cpp tests/test_active.cpp $<TARGET_OBJECTS:cf_hydro_sph_physics>
     LIBRARIES OpenMP::OpenMP_CXX)
-  target_include_directories(test_hydro_sph PRIVATE src tests)
+  target_include_directories(test_hydro_sph PRIVATE src tests ${PROJECT_SOURCE_DIR}/core/include)
 
   # End-to-end validations through the host (Sod, Sedov): they run configs/tests/*.yaml.
   cloudfall_add_test(test_sph_validation
