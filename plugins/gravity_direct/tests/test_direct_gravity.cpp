@@ -14,6 +14,8 @@
 #include "softened_kernel.hpp"
 #include <cloudfall/testing.hpp>
 
+#include "active_selection.hpp"
+
 using namespace cloudfall;
 using cloudfall::plugins::DirectGravity;
 namespace dg = cloudfall::direct_gravity;
@@ -296,4 +298,18 @@ TEST_CASE("direct gravity: the time step counts the other particle types, with t
   }
   CHECK(g.dt_limit(s) == Approx(dt).epsilon(1e-12));
   CHECK(g.dt_limit(s) == Approx(std::sqrt(2 * 0.025 * 0.001 / a_sink)).epsilon(1e-12));  // the sink's limits
+}
+
+// Individual time steps: an evaluation for ~20% of the particles gives them the full evaluation's a
+// and phi bit for bit (each row is the same sum over every source in the same order, whichever rows
+// are computed) and leaves the others' a and phi bit for bit as they were; the per-particle limits'
+// minimum is dt_limit exactly (the criterion is monotone in |g|/eps).
+TEST_CASE("direct gravity: individual time steps: active particles get the full evaluation's a and phi, bit for bit",
+          "[gravity_direct]") {
+  for (const std::string mode : {"fixed", "smoothing_length"}) {
+    INFO("softening_mode " << mode);
+    DirectGravity g = make_direct({{"softening_mode", mode}});
+    CHECK(g.supports_individual_steps());
+    CHECK(testing::check_active_gravity(g, 3000, 17).problems() == "");
+  }
 }
