@@ -18,7 +18,9 @@ constexpr GasField kGasFields[] = {&Particles::rho, &Particles::u, &Particles::d
 
 void adopt_set(ParticleSet& from, ParticleSet& to, const std::string& source) {
   const std::string type = particle_type_name(from.type());
+  const bool none = from.empty();  // a type with no particles has no group, so no fields, in the file
   for (const auto& f : to.extra_fields()) {
+    if (none && !from.has_field(f.name)) continue;
     if (!from.has_field(f.name))
       throw Error(source + ": no " + type + " field '" + f.name + "', which the run's modules declare");
     const auto& info = from.extra_fields()[static_cast<std::size_t>(from.find_field(f.name).index)];

@@ -95,6 +95,7 @@ SnapshotMeta RunLoop::snapshot_meta() const {
 }
 
 void RunLoop::write_snapshot() {
+  if (individual_) bins_.store(s_->particles);  // TimeBin, TimeStep: the steps that just ended
   const SnapshotMeta meta = snapshot_meta();
   const std::string path = (dir_ / snapshot_name(snap_index_)).string();
   core::write_snapshot(path, s_->particles, meta);
@@ -377,10 +378,10 @@ int RunLoop::resume_run(const fs::path& dir, OutputLock lock, const std::string&
   write_file_atomically(dir_ / "config.resolved.yaml", cfg.resolved_yaml);
   stats_.reopen((dir_ / "stats.csv").string(), s.metric_names(), static_cast<std::uint64_t>(k.integer("stats_bytes")));
   if (individual_) {
-    timebins_.reopen_table((dir_ / "timebins.csv").string(), timebins_header(),
-                           static_cast<std::uint64_t>(k.integer("timebins_bytes")));
     bins_.init(s.particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
                static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
+    timebins_.reopen_table((dir_ / "timebins.csv").string(), timebins_header(),
+                           static_cast<std::uint64_t>(k.integer("timebins_bytes")));
     cycle_start_ = s.time();
     const double d = cycle_length();
     bins_.begin_cycle(d > 0 ? d : k.real("cycle"));

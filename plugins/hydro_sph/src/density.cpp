@@ -74,6 +74,7 @@ void Solver::check_periodic_radius(const Particles& p, double radius) const {
 void Solver::density(State& s) {
   const Particles& p = s.particles;
   if (p.size() == 0) return;
+  individual_ = s.active().individual;
   if (settings_.smoothing == Smoothing::Global)
     global_density(s);
   else

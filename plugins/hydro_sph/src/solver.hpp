@@ -73,6 +73,15 @@ class Solver {
     h_global_ = h_global;
     mu_max_ = std::move(mu_max);
   }
+  // Individual time steps: each particle's Omega and neighbour count from its own last density(),
+  // which the first sub-step after a resume reads for the inactive particles.
+  bool individual() const { return individual_; }
+  const std::vector<double>& omega_by_particle() const { return omega_of_; }
+  std::vector<double> count_by_particle() const { return {count_of_.begin(), count_of_.end()}; }
+  void restore_per_particle(std::vector<double> omega, const std::vector<double>& count) {
+    omega_of_ = std::move(omega);
+    count_of_.assign(count.begin(), count.end());
+  }
 
  private:
   // smoothing.cpp
@@ -117,6 +126,7 @@ class Solver {
   // an inactive neighbour's Omega, and its neighbour count for the report).
   std::vector<double> omega_of_;
   std::vector<std::uint32_t> count_of_;
+  bool individual_ = false;  // the last density() was of a run with individual time steps
   std::vector<std::uint32_t> active_points_;  // sorted points of the active particles, ascending
   std::vector<Tree::index_t> active_groups_;  // adaptive: the groups holding an active particle
   std::vector<double> work_;    // per-sample / per-particle scratch

@@ -82,8 +82,15 @@ class SphHydro final : public Hydro {
   void save_state(ModuleState& st) const override {
     st.put("h_global", solver_.global_h());
     st.put("mu_max", solver_.last_mu_max());
+    if (solver_.individual()) {
+      st.put("omega", solver_.omega_by_particle());
+      st.put("neighbour_count", solver_.count_by_particle());
+    }
   }
-  void restore_state(const ModuleState& st) override { solver_.restore_carried(st.real("h_global"), st.reals("mu_max")); }
+  void restore_state(const ModuleState& st) override {
+    solver_.restore_carried(st.real("h_global"), st.reals("mu_max"));
+    if (st.has("neighbour_count")) solver_.restore_per_particle(st.has("omega") ? st.reals("omega") : std::vector<double>{}, st.reals("neighbour_count"));
+  }
 
  private:
   static sph::Settings settings_from(const Params& p) {
