@@ -65,16 +65,17 @@ TEST_CASE("individual steps: the Sedov blast follows the self-similar radius and
     CHECK(x < 0.05);
   }
   // Two populations, the hot blast and the cold gas, give the same answer as global steps: the
-  // radial density profile at t = 0.03 agrees to PROFILE_TOL of the peak density (the schemes differ
-  // at O(dt^3) per step and the blast's particles take the same steps in both).
+  // radial density profile at t = 0.03 agrees to 3% of the peak density: measured 0.94% (the
+  // kick-drift-kick and drift-kick-drift schemes differ at O(dt^3) per step, the cold gas takes
+  // longer steps than with one global step, and 0.02-wide shells hold ~100 particles each).
   const cloudfall::Particles a = read_particles(snapshot(ind, 3)), b = read_particles(snapshot(glob, 3));
   const std::vector<double> pa = density_profile(a), pb = density_profile(b);
   const double peak = *std::max_element(pb.begin(), pb.end());
   double worst = 0;
   for (std::size_t k = 0; k < pa.size(); ++k) worst = std::max(worst, std::abs(pa[k] - pb[k]) / peak);
   INFO("largest difference of the shell densities, individual vs global, / peak: " << worst);
-  CHECK(worst < 0.1);  // PROFILE_TOL: set from the measurement
-  // The work: individual steps update fewer particles than global ones.
+  CHECK(worst < 0.03);
+  // The work: individual steps update fewer particles than global ones (measured 21 times fewer).
   auto s = read_stats(ind);
   const auto& updates = s["timesteps.updates"];
   double total = 0;
@@ -83,7 +84,8 @@ TEST_CASE("individual steps: the Sedov blast follows the self-similar radius and
   const double global_updates = static_cast<double>(a.size()) * (g["step"].back());
   INFO("particle updates: individual " << total << ", global " << global_updates);
   CHECK(total < 0.5 * global_updates);
-  // Energy, as the global run's (plugins/hydro_sph/tests/validation: 5e-3).
+  // Energy, as the global run's (plugins/hydro_sph/tests/validation: 5e-3; measured 9.1e-4 here,
+  // 1.5e-3 with global steps).
   const double e0 = s["e_tot"].front(), e1 = s["e_tot"].back();
   INFO("energy change " << std::abs(e1 - e0) / std::abs(e0));
   CHECK(std::abs(e1 - e0) / std::abs(e0) < 5e-3);
@@ -96,6 +98,8 @@ TEST_CASE("individual steps without the limiter get the Sedov blast wrong", "[va
   const std::string dir = run_config(kSedov, "sedov_no_limiter", kIndividual + " --set run.timestep_limiter=0");
   const std::vector<double> e = sedov_errors(dir);
   const double worst = *std::max_element(e.begin(), e.end());
+  // Measured: the densest shell 21% off the Sedov radius and the total energy 35% lost, as cold
+  // particles on long steps are overrun by the shock; the issue's 5% is missed by four times.
   INFO("worst radius error without the limiter: " << worst);
   CHECK(worst > 0.05);
 }

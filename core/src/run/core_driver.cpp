@@ -112,6 +112,16 @@ void CoreDriver::evaluate_active(State& s) {
       for (std::size_t k = 0; k < count; ++k) before[k] = p.dudt[gas.index[k]];
       run_stage(st, s);
       for (std::size_t k = 0; k < count; ++k) rate[gas.index[k]] = p.dudt[gas.index[k]] - before[k];
+    } else if (st == Stage::Eos) {
+      // Every gas particle's P, c_s and T at its predicted u: the active particles' forces read
+      // their inactive neighbours' pressures, and a stale pressure there breaks the pair's energy
+      // exchange (the Sedov blast's energy error was 10 times larger with the active set only).
+      const ActiveSet saved = s.active();
+      ActiveSet everyone = saved;
+      everyone.everyone = true;
+      StateControl::set_active(s, everyone);
+      run_stage(st, s);
+      StateControl::set_active(s, saved);
     } else {
       run_stage(st, s);
     }

@@ -75,6 +75,7 @@ void Solver::density(State& s) {
   const Particles& p = s.particles;
   if (p.size() == 0) return;
   individual_ = s.active().individual;
+  if (individual_) predict_inactive(s);
   if (settings_.smoothing == Smoothing::Global)
     global_density(s);
   else

@@ -36,6 +36,51 @@ void Solver::forces(State& s) {
     force_loop<false>(s);
   else
     force_loop<true>(s);
+  if (s.active().individual) record_evaluated(s);
+}
+
+// Individual time steps: what each particle's prediction starts from, set at its own evaluations.
+void Solver::record_evaluated(const State& s) {
+  const Particles& p = s.particles;
+  const std::size_t n = p.size();
+  const ActiveSet& act = s.active();
+  if (rho_last_.size() != n) {
+    rho_last_.assign(p.rho.begin(), p.rho.end());
+    h_last_.assign(p.h.begin(), p.h.end());
+    t_last_.assign(n, s.time());
+  }
+  const std::size_t count = act.count(ParticleType::Gas, n);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = act.at(ParticleType::Gas, k);
+    rho_last_[i] = p.rho[i];
+    h_last_[i] = p.h[i];
+    t_last_[i] = s.time();
+  }
+}
+
+// Individual time steps: the inactive particles' density and smoothing length drifted to now with
+// the continuity equation, rho(t) = rho_n exp((drho/dt / rho)_n (t - t_n)) and h = h_n (rho_n /
+// rho)^(1/d) (the drift of GADGET-2's and SWIFT's individual steps), so that the active particles'
+// forces, and the EOS's pressures, see their neighbours at the current time.
+void Solver::predict_inactive(State& s) {
+  Particles& p = s.particles;
+  const std::size_t n = p.size();
+  const ActiveSet& act = s.active();
+  if (act.all() || rho_last_.size() != n || drho_dt_.size() != n) return;
+  const std::uint8_t* mask = act.of(ParticleType::Gas).mask;
+  const double d = static_cast<double>(kernel_.dimensions());
+  const bool adaptive = settings_.smoothing == Smoothing::Adaptive;
+  const double t = s.time();
+  const auto sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t si = 0; si < sn; ++si) {
+    const auto i = static_cast<std::size_t>(si);
+    if (mask[i]) continue;
+    double x = drho_dt_[i] / rho_last_[i] * (t - t_last_[i]);
+    x = std::clamp(x, -0.5, 0.5);  // a factor e^(1/2) at most between two of its evaluations
+    p.rho[i] = rho_last_[i] * std::exp(x);
+    if (adaptive) p.h[i] = h_last_[i] * std::exp(-x / d);
+  }
 }
 
 template <bool Adaptive>
@@ -68,6 +113,8 @@ void Solver::force_loop(State& s) {
   // Individual time steps: the active particles only, and the limiter when the core asks for it.
   const ActiveSet& act = s.active();
   const bool subset = !act.all(), limiter = act.wake != nullptr;
+  const bool track = act.individual;  // each particle's drho/dt, for its prediction while inactive
+  if (track) drho_dt_.resize(n);
 
   // The pair sums of sorted particle i over the neighbours in nb (found by the caller).
   auto particle = [&](std::size_t i, const NeighbourBuffer& nb) {
@@ -78,10 +125,10 @@ void Solver::force_loop(State& s) {
       const double inv_hi = Adaptive ? INVH[i] : 1.0 / hi;
       const double gnorm_i = Adaptive ? GN[i] : W.norm(hi) * inv_hi * inv_hi;
       const double heta2_i = eta2 * hi * hi;
-      double ax = 0, ay = 0, az = 0, dudt = 0, cond = 0, mu_max = 0;
+      double ax = 0, ay = 0, az = 0, dudt = 0, cond = 0, mu_max = 0, drho = 0;
       const std::size_t count = nb.count;
       // One vectorised pass over the neighbour buffer (fixed lane order: deterministic).
-#pragma omp simd reduction(+ : ax, ay, az, dudt, cond) reduction(max : mu_max)
+#pragma omp simd reduction(+ : ax, ay, az, dudt, cond, drho) reduction(max : mu_max)
       for (std::size_t q = 0; q < count; ++q) {
         const std::uint32_t j = J[q];
         const double dx = DX[q], dy = DY[q], dz = DZ[q], r2 = R2[q];
@@ -122,6 +169,7 @@ void Solver::force_loop(State& s) {
         ay -= inside * mj * fa * dy;
         az -= inside * mj * fa * dz;
         dudt += inside * mj * fu;
+        drho += inside * mj * fi * vdotr;  // Omega_i drho_i/dt = sum_j m_j v_ij . grad_i W(h_i)
         // eqs. 2.9-2.10, r_ij . grad W = r^2 fbar
         cond += inside * mj * h * (cbar - 4.0 * mu) * (ui - U[j]) * r2 * fbar * inv_rhobar * inv_d;
         const double m_ij = inside > 0 ? -mu : 0.0;
@@ -133,6 +181,7 @@ void Solver::force_loop(State& s) {
       p.az[o] += az;
       p.dudt[o] = dudt + g * cond;
       mu_max_[o] = mu_max;
+      if (track) drho_dt_[o] = drho / OMEGA[i];
       if (limiter) {  // every neighbour j of the pair sums: wake[j] >= bin(i) - limiter_levels
         for (std::size_t q = 0; q < count; ++q) {
           if constexpr (Adaptive) {

@@ -127,6 +127,16 @@ class Solver {
   std::vector<double> omega_of_;
   std::vector<std::uint32_t> count_of_;
   bool individual_ = false;  // the last density() was of a run with individual time steps
+  // Original order: each particle's rho, h, time and drho/dt at its own last evaluation (the
+  // start of the inactive particles' prediction).
+  std::vector<double> rho_last_, h_last_, t_last_, drho_dt_;
+  void record_evaluated(const State& s);
+ public:
+  void predict_inactive(State& s);
+  // Checkpoints of individual-step runs: the prediction's starting points.
+  std::vector<std::vector<double>*> prediction_arrays() { return {&rho_last_, &h_last_, &t_last_, &drho_dt_}; }
+  std::vector<const std::vector<double>*> prediction_arrays() const { return {&rho_last_, &h_last_, &t_last_, &drho_dt_}; }
+ private:
   std::vector<std::uint32_t> active_points_;  // sorted points of the active particles, ascending
   std::vector<Tree::index_t> active_groups_;  // adaptive: the groups holding an active particle
   std::vector<double> work_;    // per-sample / per-particle scratch

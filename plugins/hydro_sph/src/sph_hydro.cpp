@@ -85,11 +85,18 @@ class SphHydro final : public Hydro {
     if (solver_.individual()) {
       st.put("omega", solver_.omega_by_particle());
       st.put("neighbour_count", solver_.count_by_particle());
+      const char* names[] = {"rho_last", "h_last", "t_last", "drho_dt"};
+      const auto arrays = solver_.prediction_arrays();
+      for (std::size_t k = 0; k < arrays.size(); ++k) st.put(names[k], *arrays[k]);
     }
   }
   void restore_state(const ModuleState& st) override {
     solver_.restore_carried(st.real("h_global"), st.reals("mu_max"));
     if (st.has("neighbour_count")) solver_.restore_per_particle(st.has("omega") ? st.reals("omega") : std::vector<double>{}, st.reals("neighbour_count"));
+    const char* names[] = {"rho_last", "h_last", "t_last", "drho_dt"};
+    const auto arrays = solver_.prediction_arrays();
+    for (std::size_t k = 0; k < arrays.size(); ++k)
+      if (st.has(names[k])) *arrays[k] = st.reals(names[k]);
   }
 
  private:

@@ -11,6 +11,10 @@
 //   - when all() is true (global steps, the first evaluation, a full synchronisation) every
 //     particle is active and the index lists may be absent: test all() first;
 //   - report per-particle time-step limits through Module::dt_limits.
+// Two exceptions make the inactive neighbours current: the hydro predicts (drifts) the density and
+// smoothing length of its inactive particles to s.time() before its density stage (as GADGET-2 and
+// SWIFT drift them), and the core asks the EOS for every gas particle (all() is true during the EOS
+// stage), so that their pressures belong to their predicted rho and u.
 // A module that sees neighbours (the hydro) also runs the time-step limiter (Saitoh & Makino 2009):
 // for each active particle i it raises wake[j] to at least bin(i) - limiter_levels for every
 // neighbour j (raise_wake below), so that no particle's step exceeds 2^limiter_levels times a
