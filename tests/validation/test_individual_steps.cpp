@@ -84,8 +84,8 @@ TEST_CASE("individual steps: the Sedov blast follows the self-similar radius and
   const double global_updates = static_cast<double>(a.size()) * (g["step"].back());
   INFO("particle updates: individual " << total << ", global " << global_updates);
   CHECK(total < 0.5 * global_updates);
-  // Energy, as the global run's (plugins/hydro_sph/tests/validation: 5e-3; measured 9.1e-4 here,
-  // 1.5e-3 with global steps).
+  // Energy, as the global run's (plugins/hydro_sph/tests/validation: 5e-3). Measured 2.6e-3 here,
+  // 1.5e-3 with global steps; at half the Courant number 4.0e-4 and 4.3e-4 (second order).
   const double e0 = s["e_tot"].front(), e1 = s["e_tot"].back();
   INFO("energy change " << std::abs(e1 - e0) / std::abs(e0));
   CHECK(std::abs(e1 - e0) / std::abs(e0) < 5e-3);
@@ -102,4 +102,26 @@ TEST_CASE("individual steps without the limiter get the Sedov blast wrong", "[va
   // particles on long steps are overrun by the shock; the issue's 5% is missed by four times.
   INFO("worst radius error without the limiter: " << worst);
   CHECK(worst > 0.05);
+}
+
+TEST_CASE("individual steps: momentum over hundreds of sub-steps of a rotating collapse", "[validation][timesteps]") {
+  // Adaptive SPH and direct gravity, both pairwise-symmetric: with global steps the total momentum
+  // stays at round-off. With individual steps a pair whose members are on different bins is kicked
+  // at different times, so momentum is not exactly conserved (docs/timesteps.md §3); this measures
+  // how far it goes: |p| / sum m|v| = 2.8e-5 after 401 sub-steps, bound 1e-4.
+  const std::string dir = run_config("configs/tests/adiabatic_collapse.yaml", "collapse_individual",
+                                     kIndividual + " --set run.dt_max=0.05 --set hydro.smoothing=adaptive");
+  auto s = read_stats(dir);
+  REQUIRE(s["step"].back() >= 400);
+  const cloudfall::Particles p = read_particles(snapshot(dir, 4));
+  double mv = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) mv += p.m[i] * std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  const double px = s["px"].back(), py = s["py"].back(), pz = s["pz"].back();
+  const double drift = std::sqrt(px * px + py * py + pz * pz) / mv;
+  INFO("|p| / sum m|v| after " << s["step"].back() << " sub-steps: " << drift);
+  CHECK(drift < 1e-4);
+  // Energy: second order in the step (3.9e-4 at half the Courant number), measured 1.6e-3 (global
+  // steps: 1.6e-4, every particle on the smallest step).
+  const double e0 = s["e_tot"].front(), e1 = s["e_tot"].back();
+  CHECK(std::abs(e1 - e0) / std::abs(e0) < 5e-3);
 }
