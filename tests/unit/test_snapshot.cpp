@@ -48,7 +48,8 @@ struct TempDir {
   ~TempDir() {
     std::error_code ec;
     fs::remove_all(path, ec);
-    fs::remove(path.parent_path(), ec);  // only when no other test still uses it
+    // test-tmp itself stays: removing it when empty raced with a test in another process creating
+    // its own folder inside it (create_directories then failed with ENOENT under ctest -j2).
   }
   std::string file(const std::string& name) const { return (path / name).string(); }
   std::vector<std::string> entries() const {
