@@ -63,6 +63,25 @@ BccBall bcc_ball_with_spacing(double spacing, double radius, const Vec3& offset)
   return ball;
 }
 
+void perturb_m2(std::vector<Vec3>& points, double amplitude) {
+  if (amplitude == 0.0) return;
+  const double A = amplitude;
+  for (Vec3& p : points) {
+    const double R = std::hypot(p.x(), p.y());
+    if (R == 0.0) continue;
+    const double phi = std::atan2(p.y(), p.x());
+    // Newton on g(q) = q + (A/2) sin 2q - phi, g' = 1 + A cos 2q >= 1 - A > 0: monotonic, one root.
+    double q = phi;
+    for (int it = 0; it < 50; ++it) {
+      const double step = (q + 0.5 * A * std::sin(2 * q) - phi) / (1 + A * std::cos(2 * q));
+      q -= step;
+      if (std::abs(step) < 1e-15) break;
+    }
+    p.x() = R * std::cos(q);
+    p.y() = R * std::sin(q);
+  }
+}
+
 void stretch_to_inverse_r(std::vector<Vec3>& points, double radius) {
   for (Vec3& p : points) {
     const double ru = p.norm();

@@ -31,4 +31,10 @@ BccBall bcc_ball_with_spacing(double spacing, double radius, const Vec3& offset)
 // lattice's angular order, are kept.
 void stretch_to_inverse_r(std::vector<Vec3>& points, double radius);
 
+// The azimuthal m = 2 perturbation of the Boss-Bodenheimer test (issue 13 item 4):
+// rho = rho0 [1 + A cos 2 phi], made by moving each point in azimuth about the z axis from phi to
+// phi', with phi' + (A/2) sin 2 phi' = phi (the cumulative mass in azimuth of the perturbed
+// density), keeping its cylindrical radius and z. 0 <= A < 1.
+void perturb_m2(std::vector<Vec3>& points, double amplitude);
+
 }  // namespace cloudfall::sphere_ic

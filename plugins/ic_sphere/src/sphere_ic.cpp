@@ -26,6 +26,11 @@ ParamSpec SphereIC::describe() {
                           "density profile: 'uniform' (the lattice as cut, ML91) or 'inverse_r' (rho ~ 1/r, Evrard "
                           "1988: each point at r_u moved radially to R (r_u/R)^(3/2))")
       .choices({"uniform", "inverse_r"});
+  s.optional<double>("m2_amplitude", 0.0,
+                     "amplitude A of an azimuthal m = 2 density perturbation rho0 [1 + A cos 2 phi] about the z axis "
+                     "(the Boss-Bodenheimer test: 0.1); up to 0.9")
+      .min(0.0)
+      .max(0.9);
   s.optional_unset<double>("internal_energy", "specific internal energy of every particle (instead of temperature)")
       .unit("code")
       .min(0.0);
@@ -66,6 +71,7 @@ void SphereIC::generate(ParticleBuilder& builder, const State& state) {
   if (ball.points.empty()) params_.error("spacing", "no lattice point lies within the radius");
   // Stretched about the lattice's own centre (the ball's centre), then the centre of mass to the origin.
   if (inverse_r_) sphere_ic::stretch_to_inverse_r(ball.points, radius_);
+  sphere_ic::perturb_m2(ball.points, params_.get<double>("m2_amplitude"));
   ic::shift_to_centre_of_mass(ball.points);
   const double omega = rotation_omega(params_, state, radius_);
   const double m = mass_ / static_cast<double>(ball.points.size());
@@ -78,7 +84,9 @@ void SphereIC::generate(ParticleBuilder& builder, const State& state) {
   if (state.log) {
     std::ostringstream msg;
     msg << "sphere: bcc lattice of spacing " << ball.spacing << " (code length) cut at radius " << radius_
-        << (inverse_r_ ? ", stretched radially to rho ~ 1/r" : "") << ": " << ball.points.size() << " particles";
+        << (inverse_r_ ? ", stretched radially to rho ~ 1/r" : "")
+        << (params_.get<double>("m2_amplitude") > 0 ? ", m = 2 perturbation of amplitude " + std::to_string(params_.get<double>("m2_amplitude")) : "")
+        << ": " << ball.points.size() << " particles";
     if (!params_.has("spacing")) msg << " (requested " << requested << ")";
     msg << ", particle mass " << m << ", omega " << omega;
     state.log->info(msg.str());

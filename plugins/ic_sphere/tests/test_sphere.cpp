@@ -214,3 +214,33 @@ TEST_CASE("sphere: internal_energy sets u instead of T - not both", "[ic_sphere]
   Generated bad;
   CHECK_THROWS_AS(generate(bad, {{"internal_energy", 0.05}, {"temperature", 30.0}}), ConfigError);
 }
+
+TEST_CASE("sphere: m2_amplitude gives rho0 [1 + A cos 2 phi] (the Boss-Bodenheimer perturbation)", "[ic_sphere]") {
+  Generated g0, g;
+  generate(g0, {{"particles", ParamValue(20000LL)}});
+  generate(g, {{"particles", ParamValue(20000LL)}, {"m2_amplitude", ParamValue(0.1)}});
+  const Particles& p = g.state.particles;
+  REQUIRE(p.size() == g0.state.particles.size());
+  // For rho ~ 1 + A cos 2 phi the mean of cos 2 phi over the mass is A/2 and that of sin 2 phi 0;
+  // the unperturbed lattice's own mean is its discreteness (measured below), which the perturbed
+  // one carries as well: tolerance 5e-3 on 0.05.
+  double c = 0, sn = 0, c0 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double phi = std::atan2(p.y[i], p.x[i]);
+    c += std::cos(2 * phi);
+    sn += std::sin(2 * phi);
+    const Particles& q = g0.state.particles;
+    c0 += std::cos(2 * std::atan2(q.y[i], q.x[i]));
+  }
+  const double n = static_cast<double>(p.size());
+  INFO("<cos 2phi> " << c / n << " (unperturbed " << c0 / n << "), <sin 2phi> " << sn / n);
+  CHECK(std::abs(c / n - 0.05) < 5e-3);
+  CHECK(std::abs(sn / n) < 5e-3);
+  CHECK(std::abs(c0 / n) < 5e-3);
+  // Only the azimuth moves: each particle keeps its cylindrical radius and z.
+  for (std::size_t i = 0; i < p.size(); i += 97) {
+    const Particles& q = g0.state.particles;
+    CHECK(std::hypot(p.x[i], p.y[i]) == Approx(std::hypot(q.x[i], q.y[i])).margin(1e-12));
+    CHECK(p.z[i] == Approx(q.z[i]).margin(1e-12));
+  }
+}
