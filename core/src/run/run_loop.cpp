@@ -1,3 +1,4 @@
+#include "format_number.hpp"
 #include "run_loop.hpp"
 
 #include <omp.h>
@@ -23,11 +24,6 @@ namespace cloudfall::core {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 std::string duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";

@@ -2,10 +2,11 @@
 // one full synchronisation to the next, each cut into sub-steps at which the particles whose step
 // ends are evaluated and given their next step. Rows of stats.csv and timebins.csv, snapshots and
 // checkpoints fall on full synchronisations, where every particle's state belongs to one time.
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
+#include "format_number.hpp"
 #include "cloudfall_core/state_control.hpp"
 #include "core_driver.hpp"
 #include "finite_check.hpp"
@@ -17,12 +18,6 @@ namespace fs = std::filesystem;
 namespace cloudfall::core {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 // The roles whose modules must follow the active-set contract: those of an evaluation stage,
 // cooling (its update runs per particle) and the integrator (its kicks do).
@@ -130,9 +125,7 @@ void RunLoop::begin_cycle() {
   cycle_start_ = s_->time();
   assign_bins(true);
   (void)bins_.apply_wakes([](std::size_t, double, double, double) {});  // clears: nobody is mid-step
-  max_bin_ = 0;
-  for (std::size_t b = 0; b < bins_.occupancy().size(); ++b)
-    if (bins_.occupancy()[b] > 0) max_bin_ = static_cast<int>(b);
+  max_bin_ = bins_.highest_bin();
 }
 
 // One cycle, to the next full synchronisation.
@@ -167,8 +160,7 @@ void RunLoop::run_cycle() {
     woken_ += bins_.apply_wakes([&](std::size_t j, double dt_old, double dt_new, double elapsed) {
       integrator_->shorten_step(s, ParticleType::Gas, j, dt_old, dt_new, elapsed);
     });
-    for (std::size_t b = static_cast<std::size_t>(max_bin_) + 1; b < bins_.occupancy().size(); ++b)
-      if (bins_.occupancy()[b] > 0) max_bin_ = static_cast<int>(b);
+    max_bin_ = std::max(max_bin_, bins_.highest_bin());
     progress(false);
   }
   // Every particle's step ended here: the next evaluations are for everyone until bins are given.

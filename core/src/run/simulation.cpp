@@ -1,3 +1,4 @@
+#include "format_number.hpp"
 #include "cloudfall_core/simulation.hpp"
 
 #include <omp.h>
@@ -29,11 +30,6 @@ namespace {
 // The integrator used when the run file names none: a numerical scheme, not physics.
 constexpr const char* kDefaultIntegrator = "predictor_corrector";
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 }  // namespace
 

@@ -157,6 +157,13 @@ void TimeBins::load(const Particles& p) {
   }
 }
 
+int TimeBins::highest_bin() const {
+  int b = 0;
+  for (const Type& d : type_)
+    for (std::int8_t x : d.bin) b = x > b ? x : b;
+  return b;
+}
+
 std::vector<long long> TimeBins::occupancy() const {
   std::vector<long long> n(static_cast<std::size_t>(max_bins_) + 1, 0);
   for (const Type& d : type_)

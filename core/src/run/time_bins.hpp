@@ -76,6 +76,7 @@ class CLOUDFALL_API TimeBins {
 
   // Statistics: particles per bin now (index = bin), and over the cycle so far.
   std::vector<long long> occupancy() const;
+  int highest_bin() const;  // the largest bin any particle is in
   long long substeps() const { return substeps_; }
   long long updates() const { return updates_; }
   void count_substep(std::size_t active) {

@@ -78,24 +78,7 @@ TEST_CASE("Sod shock tube matches the exact Riemann solution at t = 0.2", "[vali
   for (const char* c : {"px", "py", "pz"}) CHECK(std::abs(s[c].back()) < 1e-12 * p_scale);
 }
 
-namespace {
-// Radius of the densest shell: mass-weighted density in radial bins of 0.02 about the origin.
-double peak_radius(const cloudfall::Particles& p) {
-  const double w = 0.01;
-  std::vector<double> m(50, 0.0), mrho(50, 0.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
-    const std::size_t b = static_cast<std::size_t>(r / w);
-    if (b >= m.size()) continue;
-    m[b] += p.m[i];
-    mrho[b] += p.m[i] * p.rho[i];
-  }
-  std::size_t best = 0;
-  for (std::size_t b = 0; b < m.size(); ++b)
-    if (m[b] > 0 && mrho[b] / m[b] > mrho[best] / std::max(m[best], 1e-300)) best = b;
-  return (best + 0.5) * w;
-}
-}  // namespace
+using validation::peak_radius;  // the densest shell in radial bins of 0.01
 
 TEST_CASE("Sedov blast: the shock follows R = 1.1517 (E t^2 / rho)^(1/5)", "[validation][sph]") {
   const std::string dir = validation::run_config("configs/tests/sedov.yaml", "sedov");
