@@ -80,6 +80,10 @@ set_tests_properties(paraview.series PROPERTIES LABELS "paraview" SKIP_RETURN_CO
 # Production runs (issue 10): resume bit-identity after a real SIGTERM, output that survives
 # SIGKILL and a full disk, the output folder's lock and exit statuses (tests/run/*.py).
 set(RUN_TESTS_DIR ${CMAKE_CURRENT_BINARY_DIR}/run)
+# A sink accreting from a uniform cold cloud against the analytic free-fall history (issue 13, ~1 min).
+add_test(NAME run.sink_accretion
+  COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/run/sink_accretion.py $<TARGET_FILE:cloudfall> ${RUN_TESTS_DIR}/sink_accretion)
+set_tests_properties(run.sink_accretion PROPERTIES LABELS "run;python;validation" TIMEOUT 1200)
 add_test(NAME run.resume_identity
   COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/run/resume_identity.py $<TARGET_FILE:cloudfall> ${RUN_TESTS_DIR}/resume_identity)
 set_tests_properties(run.resume_identity PROPERTIES LABELS "run;python" TIMEOUT 900)

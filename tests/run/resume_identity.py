@@ -4,7 +4,8 @@ bit for bit) and the same stats.csv rows (wall-clock columns aside) as the same 
 1 and 2 threads. The combinations are the paper configs' (configs/paper: SPH with global h and
 multigrid gravity, isothermal or molecular + H2/CO cooling, both diagnostics) plus an adiabatic
 collapse with adaptive SPH and direct gravity, a collapse with individual time steps (adaptive SPH,
-tree gravity) and a periodic lattice shock tube.
+tree gravity), a cold collapse in which a sink particle forms and accretes (issue 13) and a periodic
+lattice shock tube.
 
 usage: resume_identity.py CLOUDFALL WORK_DIR [NAME ...]"""
 import os
@@ -43,6 +44,14 @@ CONFIGS = {
     "eos: {plugin: ideal_gas, gamma: 1.6666666666666667, mu: 2.33}\n"
     "hydro: {plugin: sph, smoothing: adaptive, neighbours: 40}\n"
     "gravity: {plugin: tree}\n",
+    "sink_collapse": "run: {end_time: 1.205, seed: 5, dt_max: 0.02}\n"
+    "units: {mass: 1.0 Msun, length: 5.0e16 cm}\n"
+    "output: {snapshot_interval: 0.2, checkpoint_every: 0}\n"
+    "initial_conditions: {plugin: sphere, particles: 800, temperature: 5 K, omega: 0.2, m2_amplitude: 0.2}\n"
+    "eos: {plugin: barotropic, temperature: 5 K, rho_crit: 1.0e-14 g/cm^3}\n"
+    "hydro: {plugin: sph, smoothing: adaptive, neighbours: 40}\n"
+    "gravity: {plugin: tree}\n"
+    "sinks: {plugin: bbp95, density_threshold: 1.0e-14 g/cm^3, accretion_radius: 1.0e15 cm}\n",
     "sod_tube": "run: {end_time: 0.06, seed: 1}\n"
     "output: {snapshot_interval: 0.02, checkpoint_every: 0}\n"
     "initial_conditions:\n"

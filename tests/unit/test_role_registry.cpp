@@ -49,10 +49,12 @@ std::string config_error(const std::string& file) {
 TEST_CASE("role registry: the built-in roles in resolution order, with their sections and prefixes", "[roles]") {
   std::vector<std::string> names;
   for (const auto& r : roles()) names.push_back(r.name);
-  REQUIRE(names.size() >= 8);
-  const std::vector<std::string> builtin(names.begin(), names.begin() + 8);
+  REQUIRE(names.size() >= 9);
+  const std::vector<std::string> builtin(names.begin(), names.begin() + 9);
   CHECK(builtin == std::vector<std::string>{"initial_conditions", "eos", "hydro", "gravity", "heating", "cooling",
-                                            "integrator", "diagnostics"});
+                                            "sinks", "integrator", "diagnostics"});
+  CHECK(role_info("sinks").prefix == "sinks");
+  CHECK_FALSE(role_info("sinks").list);
   CHECK(role_info("initial_conditions").prefix == "ic");
   CHECK(role_info("heating").list);
   CHECK(role_info("cooling").max_modules == 1);

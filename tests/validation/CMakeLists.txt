@@ -33,3 +33,10 @@ endif()
 # Individual time steps (issue 12): the Sedov blast with and without the limiter, against global steps.
 cloudfall_add_test(test_validation_timesteps SOURCES test_individual_steps.cpp validation_support.cpp LABELS validation)
 target_include_directories(test_validation_timesteps PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+
+# Sink particles (issue 13): conservation through creation and accretion (~20 s), and the
+# Boss-Bodenheimer binary (~5 min, label long).
+cloudfall_add_test(test_validation_sinks SOURCES test_sinks.cpp validation_support.cpp LABELS validation)
+target_include_directories(test_validation_sinks PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+cloudfall_add_test(test_validation_boss_bodenheimer SOURCES test_boss_bodenheimer.cpp validation_support.cpp LABELS "validation;long")
+target_include_directories(test_validation_boss_bodenheimer PRIVATE ${PROJECT_SOURCE_DIR}/core/include)

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +92,25 @@ double peak_radius(const cloudfall::Particles& p, double w) {
   for (std::size_t b = 0; b < m.size(); ++b)
     if (m[b] > 0 && mrho[b] / m[b] > mrho[best] / std::max(m[best], 1e-300)) best = b;
   return (static_cast<double>(best) + 0.5) * w;
+}
+
+std::string snapshot_path(const std::string& dir, int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/snapshot_%04d.h5", k);
+  return dir + name;
+}
+
+double total_mass(const cloudfall::Particles& p) {
+  double m = 0;
+  for (cloudfall::ParticleType t : cloudfall::all_particle_types)
+    for (double x : p.of(t).m) m += x;
+  return m;
+}
+
+double max_abs_change(const std::vector<double>& v) {
+  double d = 0;
+  for (double x : v) d = std::max(d, std::abs(x - v.front()));
+  return d;
 }
 
 }  // namespace validation

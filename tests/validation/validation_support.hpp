@@ -26,4 +26,13 @@ std::vector<double> lagrangian_radii(const cloudfall::Particles& p, const std::v
 // width w (the Sedov blast's shock).
 double peak_radius(const cloudfall::Particles& p, double w = 0.01);
 
+// <dir>/snapshot_NNNN.h5.
+std::string snapshot_path(const std::string& dir, int k);
+
+// The mass of every particle of every type.
+double total_mass(const cloudfall::Particles& p);
+
+// The largest |v[i] - v[0]| of a column.
+double max_abs_change(const std::vector<double>& v);
+
 }  // namespace validation

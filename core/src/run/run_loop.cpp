@@ -17,6 +17,7 @@
 #include "finite_check.hpp"
 #include "particle_copy.hpp"
 #include "run_signals.hpp"
+#include "sink_stage.hpp"
 
 namespace fs = std::filesystem;
 
@@ -257,8 +258,7 @@ int RunLoop::start_run() {
   next_snap_ = interval > 0 ? interval : std::numeric_limits<double>::infinity();
   if (individual_) {
     declare_individual_metrics();
-    bins_.init(s_->particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
-               static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
+    init_bins();
   }
   if (cfg.run.get<long long>("max_steps") > 0 && s_->time() < cfg.run.get<double>("end_time")) {
     std::string limiter;
@@ -374,8 +374,7 @@ int RunLoop::resume_run(const fs::path& dir, OutputLock lock, const std::string&
   write_file_atomically(dir_ / "config.resolved.yaml", cfg.resolved_yaml);
   stats_.reopen((dir_ / "stats.csv").string(), s.metric_names(), static_cast<std::uint64_t>(k.integer("stats_bytes")));
   if (individual_) {
-    bins_.init(s.particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
-               static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
+    init_bins();
     timebins_.reopen_table((dir_ / "timebins.csv").string(), timebins_header(),
                            static_cast<std::uint64_t>(k.integer("timebins_bytes")));
     cycle_start_ = s.time();
@@ -399,7 +398,13 @@ int RunLoop::loop() {
   CoreDriver driver(ms_);
   State& s = *s_;
   progress(true);
+  SinkStage sinks(ms_);
   while (s.step() < max_steps && s.time() < end * (1 - 1e-12)) {
+    try {
+      sinks.run(s);  // creation and accretion at the start of the step (roles/sinks.hpp)
+    } catch (const NonFiniteError& e) {
+      stop_non_finite(e);
+    }
     std::string limiter = "run.dt_max";
     const double dt = next_dt(&limiter);
     StateControl::set_dt(s, dt);

@@ -46,6 +46,7 @@ class RunLoop {
   void declare_individual_metrics();
   double cycle_length() const;
   void assign_bins(bool everyone);
+  void init_bins();
   void begin_cycle();
   void run_cycle();
   void record_cycle();

@@ -12,6 +12,7 @@
 #include "finite_check.hpp"
 #include "run_loop.hpp"
 #include "run_signals.hpp"
+#include "sink_stage.hpp"
 
 namespace fs = std::filesystem;
 
@@ -116,8 +117,17 @@ void RunLoop::assign_bins(bool everyone) {
   }
 }
 
-// Opens a cycle at a full synchronisation (time < end): its length, every particle's bin.
+void RunLoop::init_bins() {
+  const RunConfig& cfg = run_.config;
+  bins_.init(s_->particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
+             static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
+}
+
+// Opens a cycle at a full synchronisation (time < end): the sinks module's creation and accretion
+// (the particle counts may change: every particle is between steps), the cycle's length, every
+// particle's bin.
 void RunLoop::begin_cycle() {
+  if (SinkStage(ms_).run(*s_)) init_bins();
   const double d = cycle_length();
   if (!std::isfinite(d))
     throw ConfigError(run_.config.file + ": run.dt_max: no module limits the time step; set run.dt_max (code units)");

@@ -41,6 +41,7 @@ Hydro::~Hydro() = default;
 Gravity::~Gravity() = default;
 Cooling::~Cooling() = default;
 Integrator::~Integrator() = default;
+Sinks::~Sinks() = default;
 Driver::~Driver() = default;
 Diagnostics::~Diagnostics() = default;
 Heating::~Heating() = default;

@@ -28,6 +28,34 @@ void ParticleSet::resize(std::size_t n) {
     extra_data_[k].resize(n * static_cast<std::size_t>(extra_info_[k].components), 0.0);
 }
 
+namespace {
+
+// v becomes v[kept[0]], v[kept[1]], ... with `c` values per particle (kept ascending: in place).
+template <class T>
+void keep_in_place(std::vector<T>& v, const std::vector<std::size_t>& kept, std::size_t c) {
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    for (std::size_t q = 0; q < c; ++q) v[k * c + q] = v[kept[k] * c + q];
+  v.resize(kept.size() * c);
+}
+
+}  // namespace
+
+void ParticleSet::keep(const std::vector<std::size_t>& kept) {
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (kept[k] >= size() || (k > 0 && kept[k] <= kept[k - 1]))
+      throw Error(std::string("ParticleSet::keep: the kept indices of the ") + particle_type_name(type_) +
+                  " must be ascending and below " + std::to_string(size()));
+  keep_in_place(id, kept, 1);
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &m, &h, &phi}) keep_in_place(*v, kept, 1);
+  for (std::size_t k = 0; k < extra_info_.size(); ++k)
+    keep_in_place(extra_data_[k], kept, static_cast<std::size_t>(extra_info_[k].components));
+  keep_gas_fields(kept);
+}
+
+void Particles::keep_gas_fields(const std::vector<std::size_t>& kept) {
+  for (auto* v : {&rho, &u, &dudt, &P, &cs, &T}) keep_in_place(*v, kept, 1);
+}
+
 FieldHandle ParticleSet::declare(const FieldInfo& info) {
   if (info.components != 1 && info.components != 3)
     throw Error("particle field '" + info.name + "': components must be 1 or 3");

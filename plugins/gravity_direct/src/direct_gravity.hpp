@@ -27,6 +27,10 @@ class DirectGravity final : public Gravity {
   // With some particles inactive, a and phi are computed for the active ones only (every massive
   // particle a source, at its current position): cost ∝ active × N.
   bool supports_individual_steps() const override { return true; }
+  // Individual steps' per-particle criteria follow the sinks role's removals (gravity_active.hpp).
+  void particles_removed(State& s, ParticleType t, const std::vector<std::size_t>& kept) override {
+    steps_.particles_removed(s.particles, t, kept);
+  }
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
 

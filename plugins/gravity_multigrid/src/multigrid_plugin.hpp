@@ -30,6 +30,10 @@ class MultigridGravityModule final : public Gravity {
   // With some particles inactive, the grid solve is the same (every particle's mass) and only the
   // active particles get a and phi interpolated.
   bool supports_individual_steps() const override { return true; }
+  // Individual steps' per-particle criteria follow the sinks role's removals (gravity_active.hpp).
+  void particles_removed(State& s, ParticleType t, const std::vector<std::size_t>& kept) override {
+    steps_.particles_removed(s.particles, t, kept);
+  }
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
 

@@ -28,6 +28,10 @@ class TreeGravity final : public Gravity {
   // With some particles inactive, the tree is built over every massive particle and only the
   // groups holding an active one are walked, for the active ones only.
   bool supports_individual_steps() const override { return true; }
+  // Individual steps' per-particle criteria follow the sinks role's removals (gravity_active.hpp).
+  void particles_removed(State& s, ParticleType t, const std::vector<std::size_t>& kept) override {
+    steps_.particles_removed(s.particles, t, kept);
+  }
   void save_state(ModuleState& record) const override;
   void restore_state(const ModuleState& record) override;
 

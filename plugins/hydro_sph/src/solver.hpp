@@ -77,6 +77,14 @@ class Solver {
   // which the first sub-step after a resume reads for the inactive particles.
   bool individual() const { return individual_; }
   const std::vector<double>& omega_by_particle() const { return omega_of_; }
+  // Module::particles_removed of the gas: compacts every per-particle array above (a new gas
+  // particle, which the sinks role never makes, would get no limit and Omega = 1).
+  void particles_removed(const std::vector<std::size_t>& kept) {
+    keep_entries(mu_max_, kept, 0.0);
+    keep_entries(omega_of_, kept, 1.0);
+    keep_entries(count_of_, kept, std::uint32_t{0});
+    for (std::vector<double>* a : prediction_arrays()) keep_entries(*a, kept, 0.0);
+  }
   std::vector<double> count_by_particle() const { return {count_of_.begin(), count_of_.end()}; }
   void restore_per_particle(std::vector<double> omega, const std::vector<double>& count) {
     omega_of_ = std::move(omega);

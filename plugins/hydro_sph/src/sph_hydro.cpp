@@ -77,6 +77,10 @@ class SphHydro final : public Hydro {
     if (t == ParticleType::Gas) solver_.dt_limits(s, limit);
   }
 
+  void particles_removed(State&, ParticleType t, const std::vector<std::size_t>& kept) override {
+    if (t == ParticleType::Gas) solver_.particles_removed(kept);
+  }
+
   // Checkpoints (solver.hpp restore_carried). The cell list and the sorted arrays are rebuilt by
   // every density() from the positions alone: not saved. Adaptive h_i live in particles.h.
   void save_state(ModuleState& st) const override {

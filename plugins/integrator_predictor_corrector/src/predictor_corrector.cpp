@@ -93,6 +93,14 @@ class PredictorCorrector final : public Integrator {
 
   double dt_factor() const override { return scale_; }
 
+  // The sinks role changed the particles between steps: the last step's midpoint no longer matches
+  // them, so the diagnostic view is the particles themselves until the next step.
+  void particles_removed(State&, ParticleType, const std::vector<std::size_t>&) override {
+    for (auto* v : {&xm_, &ym_, &zm_, &vmx_, &vmy_, &vmz_, &um_}) v->clear();
+    for (Buffers& b : buffers_)
+      for (int c = 0; c < 3; ++c) b.xm[c].clear(), b.vm[c].clear();
+  }
+
   // Individual time steps: the kick-drift-kick form (block_steps.hpp). Nothing of it needs saving:
   // checkpoints fall on full synchronisations, where every particle's step has just ended.
   bool supports_individual_steps() const override { return true; }

@@ -48,6 +48,13 @@ class CLOUDFALL_API Module {
   // particles only and leaves the others' values alone). A run with run.timesteps: individual
   // refuses a module of an evaluation stage, a cooling module or an integrator that says false.
   virtual bool supports_individual_steps() const { return false; }
+  // After the core changed the particles of type t (sinks: gas accreted or turned into sinks,
+  // sinks created or merged; roles/sinks.hpp): kept[k] is the former index of the particle now
+  // at k; an index at or above the set's former size marks a particle added since (a new sink),
+  // whose values the module initialises. A module that keeps per-particle values between
+  // evaluations in its own arrays (rather than in registered fields, which the core compacts)
+  // compacts them the same way. Nothing by default.
+  virtual void particles_removed(State&, ParticleType /*t*/, const std::vector<std::size_t>& /*kept*/) {}
   // Called once at the end of the run (summaries to the log).
   virtual void finish(State&) {}
   // What the module carries between steps, for checkpoints (module_state.hpp). save_state may be

@@ -65,6 +65,10 @@ class CLOUDFALL_API ParticleSet {
   std::size_t size() const { return id.size(); }
   bool empty() const { return id.empty(); }
   virtual void resize(std::size_t n);  // resizes the fixed and the registered fields
+  // Keeps particles kept[0] < kept[1] < ... (in that order) and drops the others, in every fixed
+  // and registered field (the core's removal of accreted gas; roles/sinks.hpp). Throws Error
+  // unless kept is ascending and in range.
+  void keep(const std::vector<std::size_t>& kept);
 
   // Registered fields: declare before the initial conditions allocate (declaring the same name
   // and shape twice shares it); then reach the data through the handle.
@@ -89,11 +93,24 @@ class CLOUDFALL_API ParticleSet {
 
  protected:
   ParticleType type_;
+  virtual void keep_gas_fields(const std::vector<std::size_t>&) {}
 
  private:
   std::vector<FieldInfo> extra_info_;
   std::vector<std::vector<double>> extra_data_;
 };
+
+// Module::particles_removed for a module's own per-particle array (one value per particle, in the
+// set's order): v becomes v[kept[0]], v[kept[1]], ...; an entry for a particle added since (kept[k]
+// at or above v.size()) gets `fill`. An empty v stays empty (nothing recorded yet).
+template <class T>
+void keep_entries(std::vector<T>& v, const std::vector<std::size_t>& kept, const T& fill) {
+  if (v.empty()) return;
+  std::vector<T> out(kept.size(), fill);
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (kept[k] < v.size()) out[k] = v[kept[k]];
+  v.swap(out);
+}
 
 // The gas (the set every existing loop reads), plus the sets of the other types.
 class CLOUDFALL_API Particles : public ParticleSet {
@@ -125,6 +142,9 @@ class CLOUDFALL_API Particles : public ParticleSet {
   std::int64_t next_id() const;    // one above the largest id of any type (0 when empty)
 
   Domain domain;
+
+ protected:
+  void keep_gas_fields(const std::vector<std::size_t>& kept) override;
 
  private:
   std::array<ParticleSet, particle_type_count> others_;  // [0] unused: the gas is *this

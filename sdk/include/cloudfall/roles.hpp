@@ -12,6 +12,7 @@
 #include "cloudfall/roles/hydro.hpp"
 #include "cloudfall/roles/initial_conditions.hpp"
 #include "cloudfall/roles/integrator.hpp"
+#include "cloudfall/roles/sinks.hpp"
 
 namespace cloudfall {
 
@@ -20,7 +21,7 @@ namespace cloudfall {
 inline std::vector<RoleInfo> builtin_roles() {
   return {InitialConditions::role_info(), Eos::role_info(),     Hydro::role_info(),
           Gravity::role_info(),           Heating::role_info(), Cooling::role_info(),
-          Integrator::role_info(),        Diagnostics::role_info()};
+          Sinks::role_info(),             Integrator::role_info(),        Diagnostics::role_info()};
 }
 
 }  // namespace cloudfall

@@ -2,9 +2,9 @@
 #pragma once
 
 #ifndef CLOUDFALL_SDK_ABI
-#define CLOUDFALL_SDK_ABI 3
+#define CLOUDFALL_SDK_ABI 4
 #endif
-#define CLOUDFALL_SDK_VERSION "0.3.0"
+#define CLOUDFALL_SDK_VERSION "0.4.0"
 
 namespace cloudfall {
 inline constexpr int sdk_abi = CLOUDFALL_SDK_ABI;

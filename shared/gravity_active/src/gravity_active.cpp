@@ -105,6 +105,31 @@ void GravitySteps::lower(const State& s, ParticleType t, double eta, double fall
   }
 }
 
+void GravitySteps::particles_removed(const Particles& p, ParticleType t, const std::vector<std::size_t>& kept) {
+  if (q_.empty()) return;
+  const std::size_t others = p.total_size() - p.of(t).size();  // the other types did not change
+  if (q_.size() < others) {
+    q_.clear();  // not this run's values: start again from no limit, as after a count change
+    return;
+  }
+  const std::size_t old_n = q_.size() - others;
+  std::size_t begin = 0;  // type t's first entry in massive order
+  for (ParticleType u : all_particle_types) {
+    if (u == t) break;
+    begin += p.of(u).size();
+  }
+  std::vector<double> part(q_.begin() + static_cast<std::ptrdiff_t>(begin),
+                           q_.begin() + static_cast<std::ptrdiff_t>(begin + old_n));
+  double q_max = 0;
+  for (double q : q_) q_max = std::max(q_max, q);
+  keep_entries(part, kept, q_max);
+  if (part.empty()) part.assign(kept.size(), q_max);
+  std::vector<double> out(q_.begin(), q_.begin() + static_cast<std::ptrdiff_t>(begin));
+  out.insert(out.end(), part.begin(), part.end());
+  out.insert(out.end(), q_.begin() + static_cast<std::ptrdiff_t>(begin + old_n), q_.end());
+  q_.swap(out);
+}
+
 void GravitySteps::save(ModuleState& record) const {
   if (!q_.empty()) record.put("gravity_q", q_);
 }

@@ -59,6 +59,9 @@ class GravitySteps {
   // particles of type t; without recorded values (global steps, or before the first solve)
   // fallback, the module's dt_limit(), for each of them.
   void lower(const State& s, ParticleType t, double eta, double fallback, double* limit) const;
+  // Module::particles_removed: compacts q for type t (p as it is now). A particle added since (a
+  // new sink) gets the largest q of any particle, the shortest step, until its first solve.
+  void particles_removed(const Particles& p, ParticleType t, const std::vector<std::size_t>& kept);
   // Checkpoints (the key "gravity_q", written only when there are values).
   void save(ModuleState& record) const;
   void restore(const ModuleState& record);
