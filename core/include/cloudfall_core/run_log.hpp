@@ -42,7 +42,8 @@ class CLOUDFALL_API RunLog final : public Log {
 // Sums over particles, from one consistent instant (the integrator's DiagnosticView).
 struct CLOUDFALL_API Totals {
   double e_kin = 0, e_therm = 0, e_pot = 0;
-  double p[3] = {0, 0, 0}, l[3] = {0, 0, 0};
+  double p[3] = {0, 0, 0};
+  double l[3] = {0, 0, 0};  // sum of m r x v over every type, plus the Spin field of non-gas types (kSpinField)
   double rho_max = 0, t_min = 0, t_max = 0, h_min = 0;
   double sum_m_abs_v = 0;  // for relative momentum errors
   double e_rad = 0;        // radiated energy at the same instant

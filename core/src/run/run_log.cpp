@@ -75,6 +75,16 @@ Totals compute_totals(const State& s, const DiagnosticView& v) {
       lz += m * (qx[i] * qvy[i] - qy[i] * qvx[i]);
       smv += m * std::sqrt(v2);
     }
+    // The particles' own angular momentum (particles.hpp, kSpinField).
+    const FieldHandle spin = q.find_field(kSpinField);
+    if (spin.valid() && q.extra_fields()[static_cast<std::size_t>(spin.index)].components == 3) {
+      const double* j = q.data(spin);
+      for (std::size_t i = 0; i < nq; ++i) {
+        lx += j[3 * i];
+        ly += j[3 * i + 1];
+        lz += j[3 * i + 2];
+      }
+    }
   }
   Totals t;
   t.e_kin = ek;

@@ -36,6 +36,13 @@ struct CLOUDFALL_API FieldInfo {
   bool output = true;
 };
 
+// Intrinsic angular momentum: a registered 3-component field of this name on any non-gas type
+// (e.g. a sink's spin, the angular momentum of the gas it accreted about itself) is that
+// particle's own angular momentum in code units (code_mass*code_length*code_velocity), and the
+// lx, ly, lz totals of stats.csv add it to the orbital m (r x v). A field of another shape under
+// this name is not counted.
+inline constexpr const char* kSpinField = "Spin";
+
 // What declare() returns: the field's place in its set. Look the data up with set.data(handle)
 // (constant time) once per stage, never by name in a step.
 struct CLOUDFALL_API FieldHandle {
