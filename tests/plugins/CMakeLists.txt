@@ -21,8 +21,10 @@ add_dependencies(cloudfall_fixtures cf_hydro_wrong_prefix cf_gravity_no_macro cf
 cloudfall_add_plugin(cf_tracer_counter SOURCES src/tracer_counter.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
 target_include_directories(cf_tracer_counter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_dependencies(cloudfall_fixtures cf_tracer_counter)
-# Initial conditions with a sink particle beside the gas (tests/unit/test_particle_types.cpp).
+# Initial conditions with sink particles beside the gas (tests/unit/test_particle_types.cpp,
+# test_sink_output.cpp).
 cloudfall_add_plugin(cf_ic_gas_and_sink SOURCES src/gas_and_sink.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)
+target_include_directories(cf_ic_gas_and_sink PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_dependencies(cloudfall_fixtures cf_ic_gas_and_sink)
 # Writes a NaN or an infinity into a chosen field at a chosen step (tests/validation/test_finite_stop.cpp).
 cloudfall_add_plugin(cf_heating_nan_injector SOURCES src/nan_injector.cpp OUTPUT_DIRECTORY ${CLOUDFALL_FIXTURE_DIR} NO_INSTALL)

@@ -4,7 +4,8 @@
 // every registered field, output or not) plus a /Checkpoint group:
 //   attributes FormatVersion, CodeVersion;
 //   /Checkpoint/Core      the core's bookkeeping as a record (time, dt, step, radiated energy,
-//                         snapshot and checkpoint counters, stats.csv length, wall time, ...);
+//                         snapshot and checkpoint counters, stats.csv length (and sinks.csv's,
+//                         timebins.csv's when the run writes them), wall time, ...);
 //   /Checkpoint/Metrics   the metrics' names, docs and last values, as a record;
 //   /Checkpoint/Modules/NN_NAME   each module's saved state (Module::save_state), in the order
 //                         of ModuleSet::all(), with attributes role and plugin.

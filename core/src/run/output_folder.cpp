@@ -26,7 +26,7 @@ std::string errno_text(int err) { return std::strerror(err); }
 // Files a run writes into its folder (what an earlier run leaves there).
 bool is_run_file(const std::string& f) {
   static const std::regex run_file(
-      R"((stats\.csv|run\.log|config\.resolved\.yaml|snapshots\.xmf|xdmf_vertices\.h5|(snapshot|checkpoint)_\d+\.(h5|xmf)|diagnostic_step_\d+\.h5))");
+      R"((stats\.csv|sinks\.csv|timebins\.csv|run\.log|config\.resolved\.yaml|snapshots\.xmf|xdmf_vertices\.h5|(snapshot|checkpoint)_\d+\.(h5|xmf)|diagnostic_step_\d+\.h5))");
   return std::regex_match(f, run_file);
 }
 

@@ -123,6 +123,7 @@ void RunLoop::stop_non_finite(const NonFiniteError& e) {
 // is flushed first so that its length on disk is the one recorded.
 void RunLoop::write_checkpoint() {
   stats_.flush();
+  sinks_.flush();
   if (individual_) {
     timebins_.flush();
     bins_.store(s_->particles);
@@ -143,6 +144,7 @@ void RunLoop::write_checkpoint() {
   k.put("wrote_last", wrote_last_);
   k.put("e0", e0_);
   k.put("stats_bytes", static_cast<long long>(stats_.bytes()));
+  if (sinks_.is_open()) k.put("sinks_bytes", static_cast<long long>(sinks_.bytes()));
   k.put("wall_s", wall());
   k.put("config_file", run_.config.file);
   k.put("config_dir", run_.config.dir);
@@ -178,7 +180,11 @@ void RunLoop::write_checkpoint() {
   log_.debug("checkpoint " + path.filename().string() + " at step " + std::to_string(s_->step()));
 }
 
-void RunLoop::log_row() { stats_.write(*s_, compute_totals(*s_, integrator_->diagnostic_view()), wall()); }
+void RunLoop::log_row() {
+  const DiagnosticView view = integrator_->diagnostic_view();
+  stats_.write(*s_, compute_totals(*s_, view), wall());
+  sinks_.write(*s_, view);
+}
 
 void RunLoop::progress(bool force) {
   const double w = wall();
@@ -276,6 +282,7 @@ int RunLoop::start_run() {
   write_file_atomically(dir_ / "config.resolved.yaml", cfg.resolved_yaml);
   stats_.open((dir_ / "stats.csv").string(), s_->metric_names());
   if (individual_) timebins_.open_table((dir_ / "timebins.csv").string(), timebins_header());
+  if (SinkTable::wanted(s_->particles.sinks())) sinks_.open((dir_ / "sinks.csv").string(), s_->particles.sinks());
   log_row();
   write_snapshot();
   {
@@ -373,6 +380,8 @@ int RunLoop::resume_run(const fs::path& dir, OutputLock lock, const std::string&
   log_.open_file((dir_ / "run.log").string(), /*append=*/true);
   write_file_atomically(dir_ / "config.resolved.yaml", cfg.resolved_yaml);
   stats_.reopen((dir_ / "stats.csv").string(), s.metric_names(), static_cast<std::uint64_t>(k.integer("stats_bytes")));
+  if (k.has("sinks_bytes"))  // a checkpoint without it: a run without sinks.csv (or from before it existed)
+    sinks_.reopen((dir_ / "sinks.csv").string(), s.particles.sinks(), static_cast<std::uint64_t>(k.integer("sinks_bytes")));
   if (individual_) {
     bins_.init(s.particles, static_cast<int>(cfg.run.get<long long>("max_bins")),
                static_cast<int>(std::lround(std::log2(std::max<long long>(1, cfg.run.get<long long>("timestep_limiter"))))));
@@ -447,6 +456,7 @@ int RunLoop::finish_run(bool need_row) {
   if (need_row) log_row();
   if (!wrote_last_) write_snapshot();
   stats_.flush();
+  sinks_.flush();
   if (individual_) timebins_.flush();
   for (const auto& [name, mod] : ms_.all()) stage(name, "finish", s, [&] { mod->finish(s); });
   Totals t = compute_totals(s, integrator_->diagnostic_view());

@@ -12,6 +12,7 @@
 #include "cloudfall_core/run_log.hpp"
 #include "cloudfall_core/simulation.hpp"
 #include "output_folder.hpp"
+#include "sink_table.hpp"
 #include "time_bins.hpp"
 
 namespace cloudfall::core {
@@ -70,6 +71,7 @@ class RunLoop {
   std::filesystem::path dir_;
   OutputLock lock_;
   StatsWriter stats_;
+  SinkTable sinks_;  // sinks.csv, when the run has or can make sinks (SinkTable::wanted)
   // The counters a checkpoint keeps.
   int snap_index_ = 0;
   int checkpoint_index_ = 0;
