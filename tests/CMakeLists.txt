@@ -68,7 +68,8 @@ add_test(NAME cli.module_links COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FIL
   -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_links -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/module_links.cmake)
 set_tests_properties(cli.module_links PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.xdmf COMMAND ${CMAKE_COMMAND} -DCLOUDFALL=$<TARGET_FILE:cloudfall> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-  -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_xdmf -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/xdmf.cmake)
+  -DWORK_DIR=${PROJECT_BINARY_DIR}/tests/cli_xdmf -DFIXTURES=${PROJECT_BINARY_DIR}/tests/fixtures
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/xdmf.cmake)
 set_tests_properties(cli.xdmf PROPERTIES LABELS "unit;cli")
 
 # ParaView opens a short real run through its .xmf files (issue 10): times, counts and field ranges

@@ -50,3 +50,42 @@ if(NOT xmf MATCHES "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"200
    NOT xmf MATCHES ">snapshot_0000.h5:/PartType0/Coordinates<")
   message(FATAL_ERROR "snapshot_0000.xmf does not describe the 200 gas particles:\n${xmf}")
 endif()
+
+# a run with sinks and the fields the sink plugin declares (the gas_and_sink fixture): a PartType3
+# grid with every sink dataset, Spin a vector; a run whose sink set declares fields but has no
+# sink yet: no PartType3 grid (its snapshot has no /PartType3 group)
+foreach(case "sinks:2" "sinks:0")
+  string(REPLACE ":" ";" parts "${case}")
+  list(GET parts 1 count)
+  set(dir "${WORK_DIR}/sinks_${count}")
+  file(WRITE "${WORK_DIR}/sinks_${count}.yaml"
+       "plugin_path: ${FIXTURES}\n"
+       "initial_conditions: {plugin: gas_and_sink, particles: 100, sinks: ${count}, sink_fields: true}\n"
+       "gravity: {plugin: direct, softening: 0.05}\nrun: {max_steps: 0}\noutput: {dir: ${dir}}\n")
+  run(${CLOUDFALL} run "${WORK_DIR}/sinks_${count}.yaml" --quiet)
+  if(NOT RC EQUAL 0)
+    message(FATAL_ERROR "the run with ${count} sinks failed: rc ${RC}\n${ERR}")
+  endif()
+  file(REMOVE "${dir}/snapshot_0000.xmf")
+  run(${CLOUDFALL} xdmf "${dir}")
+  if(NOT RC EQUAL 0)
+    message(FATAL_ERROR "cloudfall xdmf on the run with ${count} sinks: rc ${RC}\n${OUT}\n${ERR}")
+  endif()
+  file(READ "${dir}/snapshot_0000.xmf" xmf)
+  if(count EQUAL 0)
+    if(xmf MATCHES "PartType3")
+      message(FATAL_ERROR "snapshot_0000.xmf of a run without sinks has a PartType3 grid:\n${xmf}")
+    endif()
+    continue()
+  endif()
+  if(NOT xmf MATCHES "<Grid Name=\"PartType3\" GridType=\"Uniform\">" OR
+     NOT xmf MATCHES "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"2\"" OR
+     NOT xmf MATCHES "<Attribute Name=\"Spin\" AttributeType=\"Vector\"[^>]*>[^<]*<DataItem[^>]*Dimensions=\"2 3\"[^>]*>snapshot_0000.h5:/PartType3/Spin<")
+    message(FATAL_ERROR "snapshot_0000.xmf does not describe the 2 sinks:\n${xmf}")
+  endif()
+  foreach(name Masses ParticleIDs Velocities AccretionRadius FormationTime AccretedMass AccretionRate)
+    if(NOT xmf MATCHES "<Attribute Name=\"${name}\"[^>]*>[^<]*<DataItem[^>]*>snapshot_0000.h5:/PartType3/${name}<")
+      message(FATAL_ERROR "snapshot_0000.xmf has no PartType3 attribute ${name}:\n${xmf}")
+    endif()
+  endforeach()
+endforeach()

@@ -19,6 +19,7 @@
 
 #include "cloudfall/errors.hpp"
 #include "cloudfall_core/snapshot.hpp"
+#include "sink_fields.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::Equals;
@@ -200,6 +201,83 @@ TEST_CASE("snapshot: an empty particle set round-trips", "[snapshot]") {
   read_snapshot(path, q);
   CHECK(q.size() == 0);
   CHECK(q.has_field("DustVelocity"));
+}
+
+// The fields the sink plugin declares on Particles::sinks() (issue 13), and one kept out of snapshots.
+void declare_sink_fields(cloudfall::ParticleSet& s) {
+  sink_test::declare_sink_fields(s);
+  s.declare({"SinkScratch", 1, "1", "working array, not written", false});
+}
+
+TEST_CASE("snapshot: sinks (/PartType3) and their registered fields round-trip exactly", "[snapshot]") {
+  TempDir dir;
+  const std::string path = dir.file("snapshot_0004.h5");
+  Particles p = make_particles(16);
+  cloudfall::ParticleSet& s = p.sinks();
+  declare_sink_fields(s);
+  s.resize(3);
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (std::size_t i = 0; i < s.size(); ++i) s.id[i] = 9000000000LL + static_cast<long long>(i);
+  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.ax, &s.ay, &s.az, &s.m, &s.h, &s.phi})
+    for (double& x : *v) x = uniform(rng);
+  for (const auto& f : s.extra_fields())
+    for (std::size_t k = 0; k < s.size() * static_cast<std::size_t>(f.components); ++k) s.field(f.name)[k] = uniform(rng);
+  write_snapshot(path, p, make_meta());
+
+  const auto header = read_snapshot_attributes(path, "/Header");
+  CHECK(header.at("NumPart_ThisFile").values == std::vector<double>{16, 0, 0, 3, 0, 0});
+  std::vector<std::pair<std::string, std::string>> units = {
+      {"ParticleIDs", "1"}, {"Coordinates", "code_length"}, {"Velocities", "code_velocity"}, {"Masses", "code_mass"}};
+  for (const FieldInfo& f : sink_test::sink_fields()) units.emplace_back(f.name, f.unit);
+  const UnitSystem u = make_meta().units;
+  for (const auto& [name, unit] : units) {
+    INFO(name);
+    const auto a = read_snapshot_attributes(path, "/PartType3/" + name);
+    CHECK(a.at("units").text == unit);
+    CHECK(a.at("cgs_conversion_factor").values.at(0) == Approx(cloudfall::core::unit_cgs_factor(unit, u)));
+  }
+  CHECK(read_snapshot_attributes(path, "/PartType3/Spin").at("description").text == "intrinsic angular momentum");
+  CHECK_THROWS_WITH(read_snapshot_attributes(path, "/PartType3/SinkScratch"), Contains("no object"));
+
+  Particles q;
+  read_snapshot(path, q);
+  const cloudfall::ParticleSet& r = q.sinks();
+  REQUIRE(r.size() == 3);
+  CHECK(q.size() == 16);
+  CHECK(r.id == s.id);
+  for (auto f : {&cloudfall::ParticleSet::x, &cloudfall::ParticleSet::y, &cloudfall::ParticleSet::z,
+                 &cloudfall::ParticleSet::vx, &cloudfall::ParticleSet::vy, &cloudfall::ParticleSet::vz,
+                 &cloudfall::ParticleSet::ax, &cloudfall::ParticleSet::m, &cloudfall::ParticleSet::h,
+                 &cloudfall::ParticleSet::phi})
+    CHECK(same_bits(r.*f, s.*f));
+  REQUIRE(r.extra_fields().size() == 5);  // in their order, SinkScratch left out
+  for (std::size_t k = 0; k < 5; ++k) {
+    const FieldInfo& a = r.extra_fields()[k];
+    const FieldInfo& b = s.extra_fields()[k];
+    INFO(b.name);
+    CHECK(a.name == b.name);
+    CHECK(a.components == b.components);
+    CHECK(a.unit == b.unit);
+    CHECK(a.doc == b.doc);
+    CHECK(same_bits(r.field(a.name), s.field(b.name), r.size() * static_cast<std::size_t>(b.components)));
+  }
+  CHECK_FALSE(q.has_field("AccretionRadius"));  // sink fields stay on the sinks
+
+  SECTION("no sinks: the counts say 0 and there is no /PartType3, whatever the sink set declares") {
+    Particles none = make_particles(16);
+    declare_sink_fields(none.sinks());
+    const std::string empty = dir.file("snapshot_0005.h5");
+    write_snapshot(empty, none, make_meta());
+    CHECK(read_snapshot_attributes(empty, "/Header").at("NumPart_Total").values == std::vector<double>{16, 0, 0, 0, 0, 0});
+    CHECK_THROWS_WITH(read_snapshot_attributes(empty, "/PartType3"), Contains("no object"));
+    Particles back;
+    declare_sink_fields(back.sinks());  // a restart whose sink module declared them
+    read_snapshot(empty, back);
+    CHECK(back.size() == 16);
+    CHECK(back.sinks().empty());
+    CHECK(back.sinks().extra_fields().size() == 6);
+  }
 }
 
 TEST_CASE("snapshot: /Header carries the GADGET attributes", "[snapshot]") {

@@ -21,6 +21,7 @@
 #include "cloudfall/testing.hpp"
 #include "cloudfall_core/snapshot.hpp"
 #include "cloudfall_core/xdmf.hpp"
+#include "sink_fields.hpp"
 
 using Catch::Matchers::Contains;
 using cloudfall::Error;
@@ -180,7 +181,8 @@ struct Folder {
   }
 };
 
-// 50 gas particles with a registered scalar and vector, and 3 sinks with a registered scalar.
+// 50 gas particles with a registered scalar and vector, and 3 sinks with the fields the sink plugin
+// declares (scalars and the Spin vector).
 Particles two_types() {
   Particles p;
   p.declare({"H2Fraction", 1, "1", "molecular hydrogen fraction", true});
@@ -191,7 +193,7 @@ Particles two_types() {
     p.x[i] = 0.01 * i, p.m[i] = 0.02, p.h[i] = 0.1, p.rho[i] = 1 + i, p.T[i] = 10;
   }
   ParticleSet& s = p.of(ParticleType::Sink);
-  s.declare({"AccretedMass", 1, "code_mass", "mass accreted so far", true});
+  sink_test::declare_sink_fields(s);
   s.resize(3);
   for (std::size_t i = 0; i < s.size(); ++i) s.id[i] = 6000000000LL + static_cast<long long>(i), s.m[i] = 0.1;
   return p;
@@ -277,7 +279,11 @@ TEST_CASE("xdmf: a two-type snapshot becomes a spatial collection of Polyvertex 
         {"Masses", "Scalar 3 Float 8"},
         {"Softening", "Scalar 3 Float 8"},
         {"Potential", "Scalar 3 Float 8"},
-        {"AccretedMass", "Scalar 3 Float 8"}}},
+        {"AccretionRadius", "Scalar 3 Float 8"},
+        {"FormationTime", "Scalar 3 Float 8"},
+        {"Spin", "Vector 3 3 Float 8"},
+        {"AccretedMass", "Scalar 3 Float 8"},
+        {"AccretionRate", "Scalar 3 Float 8"}}},
   };
   for (std::size_t k = 0; k < 2; ++k) {
     const Element& g = *grids[k];
