@@ -71,6 +71,23 @@ bool Hdf5Reader::has(const std::string& object) const {
   }
 }
 
+std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
+  std::vector<std::string> names;
+  if (!has(group)) return names;
+  hsize_t idx = 0;
+  const herr_t status = H5Literate_by_name(
+      file_, group.c_str(), H5_INDEX_NAME, H5_ITER_INC, &idx,
+      [](hid_t g, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        H5O_info_t info;
+        if (H5Oget_info_by_name(g, name, &info, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET)
+          static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names, H5P_DEFAULT);
+  if (status < 0) throw FileProblem(about("cannot list the group '" + group + "'"));
+  return names;
+}
+
 bool Hdf5Reader::has_attribute(const std::string& object, const std::string& name) const {
   return has(object) && H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }

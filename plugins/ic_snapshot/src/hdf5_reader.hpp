@@ -53,6 +53,8 @@ class Hdf5Reader {
   // A string attribute (fixed or variable length), or a one-element array of one.
   std::string text(const std::string& object, const std::string& name) const;
 
+  // The names of the datasets directly in `group`, in name order (none when there is no such group).
+  std::vector<std::string> datasets(const std::string& group) const;
   DatasetShape shape(const std::string& dataset) const;
   std::vector<double> read_reals(const std::string& dataset) const;         // every value, row-major
   std::vector<std::int64_t> read_integers(const std::string& dataset) const;  // every value, row-major

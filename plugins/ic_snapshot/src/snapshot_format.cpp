@@ -1,5 +1,6 @@
 #include "snapshot_format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <sstream>
@@ -156,6 +157,15 @@ const DatasetNames& dataset_names(SnapshotFormat f) {
                                   {"Densities", "Density"},
                                   {}};
   return f == SnapshotFormat::Cloudfall ? cloudfall : f == SnapshotFormat::Swift ? swift : gadget;
+}
+
+bool cloudfall_fixed_dataset(bool gas, const std::string& name) {
+  static const std::vector<std::string> common{"ParticleIDs", "Coordinates", "Velocities", "Acceleration", "Masses",
+                                               "Potential"};
+  static const std::vector<std::string> gas_only{"SmoothingLength", "Density",     "InternalEnergy",    "Pressure",
+                                                 "Temperature",     "SoundSpeed", "InternalEnergyRate"};
+  const auto in = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), name) != v.end(); };
+  return in(common) || (gas ? in(gas_only) : name == "Softening");
 }
 
 SmoothingConvention smoothing_convention(const Hdf5Reader& f, SnapshotFormat format, std::optional<double> kernel_gamma) {

@@ -45,6 +45,12 @@ struct DatasetNames {
 };
 const DatasetNames& dataset_names(SnapshotFormat f);
 
+// The datasets cloudfall writes for every particle of a type (its fixed fields: for the gas
+// ParticleIDs, Coordinates, ..., InternalEnergyRate; for the others ParticleIDs, Coordinates,
+// Velocities, Acceleration, Masses, Softening, Potential), as opposed to the registered fields
+// modules declare.
+bool cloudfall_fixed_dataset(bool gas, const std::string& name);
+
 // cloudfall's h (Monaghan's, kernel support 2h) = factor x the file's smoothing length.
 struct SmoothingConvention {
   double factor = 1;

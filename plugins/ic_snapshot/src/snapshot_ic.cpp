@@ -153,11 +153,20 @@ void SnapshotIC::generate(ParticleBuilder& builder, const State& state) {
   msg << "; the file's time " << plan_.time << " is not carried over (the run starts at t = 0)";
   state.log->info(msg.str());
   for (const std::string& note : plan_.notes) state.log->info("snapshot: " + note);
-  if (!report.fields.empty()) {
-    std::string fields;
-    for (const std::string& f : report.fields) fields += (fields.empty() ? "" : ", ") + f;
-    state.log->info("snapshot: registered fields read: " + fields);
-  }
+  const auto list = [](const std::vector<std::string>& names) {
+    std::string s;
+    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  };
+  if (!report.fields.empty()) state.log->info("snapshot: registered fields read: " + list(report.fields));
+  // The file's own per-particle fields dropped: worth a warning (a run from a sink snapshot without
+  // the module that declares the sinks' fields keeps the sinks as plain massive particles).
+  if (!report.unread.empty())
+    state.log->warn("snapshot: '" + path_ + "': fields no module of this run declares, not carried over: " +
+                    list(report.unread));
+  if (!report.absent.empty())
+    state.log->info("snapshot: fields this run's modules declare that the file does not hold, left at 0: " +
+                    list(report.absent));
 }
 
 }  // namespace cloudfall::plugins

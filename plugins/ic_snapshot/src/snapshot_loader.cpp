@@ -39,12 +39,19 @@ std::string number(double v) {
 
 // Fields the run's modules registered on this type that the file (one of cloudfall's) holds under
 // the same name: values from index `first` on, converted from the dataset's cgs_conversion_factor
-// to the field's own unit.
+// to the field's own unit. The file's registered fields that no module declared, and the declared
+// output fields the file lacks, go to the report.
 void read_registered_fields(const Hdf5Reader& f, const TypePlan& t, std::size_t first, const UnitSystem& run,
                             ParticleSet& set, LoadReport& report) {
+  for (const std::string& name : f.datasets(t.group))
+    if (!cloudfall_fixed_dataset(t.type == ParticleType::Gas, name) && !set.has_field(name))
+      report.unread.push_back(t.group.substr(1) + "/" + name);
   for (const FieldInfo& info : set.extra_fields()) {
     const std::string path = t.group + "/" + info.name;
-    if (!f.has(path)) continue;
+    if (!f.has(path)) {
+      if (info.output) report.absent.push_back(path.substr(1));
+      continue;
+    }
     const DatasetShape s = f.shape(path);
     const auto columns = static_cast<std::uint64_t>(info.components);
     if (s.rows != t.count || !(s.rank == 1 ? columns == 1 : s.rank == 2 && s.columns == columns))
@@ -96,7 +103,12 @@ void add_type(const Hdf5Reader& f, const Plan& plan, const TypePlan& t, IdPolicy
       if (!id.empty()) set.id[k] = id[i];
     }
   }
-  if (plan.format == SnapshotFormat::Cloudfall) read_registered_fields(f, t, first, run, set, report);
+  if (plan.format == SnapshotFormat::Cloudfall) {
+    read_registered_fields(f, t, first, run, set, report);
+  } else {  // GADGET's and SWIFT's datasets are never taken for a module's field
+    for (const FieldInfo& info : set.extra_fields())
+      if (info.output) report.absent.push_back(t.group.substr(1) + "/" + info.name);
+  }
 }
 
 void check_unique_ids(const Hdf5Reader& f, const Particles& p) {

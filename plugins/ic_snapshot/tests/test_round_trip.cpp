@@ -208,3 +208,69 @@ TEST_CASE("IDs: a section after the snapshot numbers above it, overlapping IDs a
                                           Catch::Contains("is used twice") && Catch::Contains("ids: renumber"));
   }
 }
+
+TEST_CASE("sinks: the sink plugin's fields come back into the sink set, and fields the run lacks are named",
+          "[ic_snapshot]") {
+  const UnitSystem A = UnitSystem::from_mass_length(1e4 * constants::M_sun, 12.6 * constants::parsec);
+  const UnitSystem B = UnitSystem::from_mass_length(3e3 * constants::M_sun, 2.0 * constants::parsec);
+  const FieldInfo sink_fields[] = {
+      {"AccretionRadius", 1, "code_length", "accretion radius", true},
+      {"FormationTime", 1, "code_time", "time the sink formed", true},
+      {kSpinField, 3, "code_mass*code_length*code_velocity", "intrinsic angular momentum", true},
+      {"AccretedMass", 1, "code_mass", "mass accreted so far", true},
+      {"AccretionRate", 1, "code_mass/code_time", "accretion rate", true}};
+  Particles src;
+  for (const FieldInfo& f : sink_fields) src.sinks().declare(f);
+  {
+    ParticleBuilder b(src);
+    for (int i = 0; i < 4; ++i) b.add(Vec3(0.1 * i, 0, 0), Vec3::Zero(), 0.2, 10.0, 1.0);
+    for (int i = 0; i < 2; ++i) {
+      const std::size_t k = b.add_particle(ParticleType::Sink, Vec3(0, 0.5 * i, 0), Vec3(0.1, 0, 0), 0.1, 0.02);
+      for (const FieldInfo& f : sink_fields)
+        for (int c = 0; c < f.components; ++c) src.sinks().field(f.name)[f.components * k + c] = 0.5 + i + 0.25 * c;
+    }
+  }
+  fs::create_directories(kWork);
+  const std::string file = (kWork / "sinks.h5").string();
+  core::SnapshotMeta meta;
+  meta.units = A;
+  meta.code_version = "test";
+  core::write_snapshot(file, src, meta);
+
+  // The run's sink module declares the same fields: each one back, converted by its own unit.
+  Loaded same;
+  for (const FieldInfo& f : sink_fields) same.state.particles.sinks().declare(f);
+  load(same, {{"file", file}}, B);
+  const ParticleSet& s = same.state.particles.sinks();
+  REQUIRE(s.size() == 2);
+  CHECK(s.id == src.sinks().id);
+  const double L = A.length_cm / B.length_cm, M = A.mass_g / B.mass_g, T = A.time_s / B.time_s;
+  const double V = A.velocity_cm_s / B.velocity_cm_s;
+  const std::pair<const char*, double> factor[] = {
+      {"AccretionRadius", L}, {"FormationTime", T}, {"Spin", M * L * V}, {"AccretedMass", M}, {"AccretionRate", M / T}};
+  for (const auto& [name, to_b] : factor) {
+    INFO(name);
+    const std::size_t n = s.size() * static_cast<std::size_t>(s.extra_fields()[static_cast<std::size_t>(s.find_field(name).index)].components);
+    for (std::size_t k = 0; k < n; ++k) CHECK(s.field(name)[k] == Approx(src.sinks().field(name)[k] * to_b).epsilon(1e-13));
+  }
+  CHECK(same.log.says("registered fields read: PartType3/AccretionRadius, PartType3/FormationTime, PartType3/Spin, "
+                      "PartType3/AccretedMass, PartType3/AccretionRate"));
+  CHECK_FALSE(same.log.says("fields no module of this run declares"));
+
+  // A run without the sink module: the sinks come in as massive particles, their fields are named
+  // in a warning; a field the run declares that the file lacks is named too (left at 0).
+  Loaded other;
+  other.state.particles.sinks().declare({"AccretionRadius", 1, "code_length", "accretion radius", true});
+  other.state.particles.sinks().declare({"Luminosity", 1, "erg/s", "a field the file does not have", true});
+  load(other, {{"file", file}}, B);
+  const ParticleSet& o = other.state.particles.sinks();
+  REQUIRE(o.size() == 2);
+  CHECK(o.m[1] == Approx(0.1 * M).epsilon(1e-14));
+  CHECK(o.field("AccretionRadius")[1] == Approx(1.5 * L).epsilon(1e-13));
+  CHECK(o.field("Luminosity")[1] == 0.0);
+  CHECK_FALSE(o.has_field("AccretedMass"));
+  CHECK(other.log.says("warning: snapshot: '" + file +
+                       "': fields no module of this run declares, not carried over: PartType3/AccretedMass, "
+                       "PartType3/AccretionRate, PartType3/FormationTime, PartType3/Spin"));
+  CHECK(other.log.says("fields this run's modules declare that the file does not hold, left at 0: PartType3/Luminosity"));
+}
