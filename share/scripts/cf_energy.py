@@ -67,10 +67,7 @@ def plot(stats_list, out, title=None):
         ax.grid(True, alpha=0.25)
         ax.legend(loc="best", fontsize=9)
         ax.set_title(f"{title or s.label}: ΔE/|E0| = {final:.2e} (max {worst:.2e})", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return cf_stats.save_figure(fig, out)
 
 
 def main(argv=None):

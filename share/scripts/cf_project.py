@@ -6,7 +6,9 @@
 
 Each picture has four panels: the particles projected on x-y and x-z (ML91 Figs. 1, 4, 7, 9) and
 the column density on x-y and x-z in Msun/pc^2 (ML91 Figs. 3, 5), with the time in code units
-(tau) and in Myr. Positions are in code units (the cloud's initial radius R).
+(tau) and in Myr. Positions are in code units (the cloud's initial radius R). Sink particles
+(/PartType3) are drawn on every panel as white-edged stars, their area growing with their mass,
+with a legend giving their count and total mass in Msun.
 """
 
 import argparse
@@ -34,6 +36,30 @@ def column_density(a, b, mass, extent, bins, length_cm, mass_g):
     return sigma.T
 
 
+def sink_markers(snap):
+    """The sinks' positions, marker areas (points^2, growing as mass^(2/3) like a sphere's section)
+    and the legend text ("2 sinks, 3.5 Msun"); None without sinks."""
+    sinks = snap.sinks
+    if not sinks.n:
+        return None
+    m = np.asarray(sinks["Masses"], dtype=float)
+    mmax = m.max() if m.size and m.max() > 0 else 1.0
+    area = 40.0 + 160.0 * (m / mmax) ** (2.0 / 3.0)
+    msun = m.sum() * snap.units.get("mass_g", MSUN_G) / MSUN_G
+    label = f"{sinks.n} sink{'s' if sinks.n != 1 else ''}, {msun:.4g} Msun"
+    return np.asarray(sinks["Coordinates"], dtype=float).reshape(-1, 3), area, label
+
+
+def draw_sinks(ax, markers, i, j):
+    """The sinks on one panel: axes i, j of their positions."""
+    if markers is None:
+        return
+    pos, area, label = markers
+    ax.scatter(pos[:, i], pos[:, j], s=area, marker="*", c="gold", edgecolors="white", linewidths=0.8,
+               zorder=5, label=label)
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.6)
+
+
 def plot(path, out, extent=None, bins=128, title=None):
     snap = cf_snapshot.load(path)
     pos = snap["Coordinates"]
@@ -47,14 +73,16 @@ def plot(path, out, extent=None, bins=128, title=None):
     M = snap.units.get("mass_g", MSUN_G)
     fig, axes = plt.subplots(2, 2, figsize=(10, 10))
     size = max(0.05, min(2.0, 2.0e4 / max(len(x), 1)))
-    for ax, (a, b, la, lb) in zip(axes[0], [(x, y, "x", "y"), (x, z, "x", "z")]):
+    sinks = sink_markers(snap)
+    for ax, (a, b, la, lb), j in zip(axes[0], [(x, y, "x", "y"), (x, z, "x", "z")], (1, 2)):
         ax.scatter(a, b, s=size, c="k", linewidths=0)
+        draw_sinks(ax, sinks, 0, j)
         ax.set_xlim(-extent, extent)
         ax.set_ylim(-extent, extent)
         ax.set_aspect("equal")
         ax.set_xlabel(f"{la} [R]")
         ax.set_ylabel(f"{lb} [R]")
-    for ax, (a, b, la, lb) in zip(axes[1], [(x, y, "x", "y"), (x, z, "x", "z")]):
+    for ax, (a, b, la, lb), j in zip(axes[1], [(x, y, "x", "y"), (x, z, "x", "z")], (1, 2)):
         sigma = column_density(a, b, m, extent, bins, L, M)
         positive = sigma[sigma > 0]
         vmin = positive.min() if positive.size else 1e-3
@@ -63,6 +91,9 @@ def plot(path, out, extent=None, bins=128, title=None):
         ax.set_xlabel(f"{la} [R]")
         ax.set_ylabel(f"{lb} [R]")
         fig.colorbar(im, ax=ax, fraction=0.046, label="log10 column density [Msun/pc^2]")
+        draw_sinks(ax, sinks, 0, j)
+        ax.set_xlim(-extent, extent)
+        ax.set_ylim(-extent, extent)
     t = snap.time
     t_myr = snap.time_s / (1e6 * cf_snapshot.YEAR_S) if snap.time_s is not None else float("nan")
     label = title or os.path.basename(path)

@@ -94,10 +94,7 @@ def plot(stats_list, out, labels=None, title=None, rho0_line=True):
     top = ax.secondary_xaxis("top", functions=(lambda x: x * tmyr, lambda x: x / tmyr))
     top.set_xlabel("t [Myr]")
     fig.suptitle(title or "maximum density (ML91 Fig. 8)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return cf_stats.save_figure(fig, out)
 
 
 def main(argv=None):

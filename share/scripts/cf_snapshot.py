@@ -5,6 +5,7 @@
     snap = cf_snapshot.load("snapshot_0007.h5")
     rho = snap["Density"]            # code units
     rho_cgs = snap.cgs("Density")    # g/cm^3, from the dataset's cgs_conversion_factor
+    snap.sinks.n, snap.sinks["Masses"], snap.sinks.cgs("Masses")   # /PartType3 (n = 0 without sinks)
     print(snap.summary())
 
     # yt's GadgetHDF5 frontend reads no units from the file and puts the domain at [0, BoxSize]:
@@ -14,8 +15,10 @@ Command line: /usr/bin/python3 share/scripts/cf_snapshot.py snapshot_0007.h5 [--
 
 Layout (written by core/src/io/snapshot_hdf5.cpp): /Header (GADGET attributes plus Step,
 CodeVersion, Periodic, DomainLeftEdge, DomainRightEdge), /PartType0/<field> (N or N x 3, each with
-the attributes units, cgs_conversion_factor and description), /Units (cgs value of each code
-unit), /Config (attribute yaml: the resolved run configuration).
+the attributes units, cgs_conversion_factor and description), /PartType3/<field> the sink
+particles when there are any (Coordinates, Velocities, Masses, ParticleIDs, Softening, ... and the
+sink module's fields, e.g. AccretionRadius, Spin), /Units (cgs value of each code unit), /Config
+(attribute yaml: the resolved run configuration).
 """
 
 import argparse
@@ -26,6 +29,8 @@ import h5py
 import numpy as np
 
 GAS = "PartType0"
+SINKS = "PartType3"
+MSUN_G = 1.989e33  # as sdk/include/cloudfall/units.hpp
 YEAR_S = 3.15576e7  # Julian year, as sdk/include/cloudfall/units.hpp
 
 
@@ -47,14 +52,11 @@ def _scalar(value):
     return value.item() if value.size == 1 else value
 
 
-class Snapshot:
-    """One snapshot: header, units, configuration text and the gas particle fields."""
+class ParticleFields:
+    """The datasets of one /PartTypeN group: numpy arrays in code units, with their units."""
 
-    def __init__(self, path):
-        self.path = path
-        self.header = {}       # /Header attributes
-        self.units = {}        # /Units attributes: cgs value of each code unit
-        self.config = ""       # the resolved YAML configuration
+    def __init__(self, group):
+        self.group = group     # "PartType0", "PartType3"
         self.fields = {}       # name -> numpy array, code units (N or N x 3)
         self.field_units = {}  # name -> unit string ("code_length", "K", "1", ...)
         self.cgs_factor = {}   # name -> multiply by this to get cgs
@@ -69,6 +71,34 @@ class Snapshot:
     @property
     def n(self):
         return len(self.fields["ParticleIDs"]) if "ParticleIDs" in self.fields else 0
+
+    def cgs(self, name):
+        """Field `name` in cgs units (K for temperatures, unchanged when dimensionless)."""
+        return self.fields[name] * self.cgs_factor[name]
+
+    def read(self, group, path, names=None):
+        """Reads the datasets `names` (default: all) of the h5py group `group`."""
+        for name in list(group.keys()) if names is None else list(names):
+            if name not in group:
+                raise SnapshotError(f"snapshot '{path}': missing dataset '/{self.group}/{name}'")
+            dset = group[name]
+            self.fields[name] = dset[()]
+            self.field_units[name] = _text(dset.attrs.get("units", ""))
+            self.cgs_factor[name] = float(np.asarray(dset.attrs.get("cgs_conversion_factor", np.nan)).item())
+            self.description[name] = _text(dset.attrs.get("description", ""))
+
+
+class Snapshot(ParticleFields):
+    """One snapshot: header, units, configuration text, the gas particle fields (snap["Density"])
+    and the sinks' (snap.sinks["Masses"], empty when the snapshot has none)."""
+
+    def __init__(self, path):
+        super().__init__(GAS)
+        self.path = path
+        self.header = {}       # /Header attributes
+        self.units = {}        # /Units attributes: cgs value of each code unit
+        self.config = ""       # the resolved YAML configuration
+        self.sinks = ParticleFields(SINKS)
 
     @property
     def time(self):
@@ -87,10 +117,6 @@ class Snapshot:
     def code_version(self):
         return _text(self.header.get("CodeVersion", ""))
 
-    def cgs(self, name):
-        """Field `name` in cgs units (K for temperatures, unchanged when dimensionless)."""
-        return self.fields[name] * self.cgs_factor[name]
-
     def positions_cm(self):
         return self.cgs("Coordinates")
 
@@ -107,6 +133,11 @@ class Snapshot:
         boundary = "periodic " + "".join(a for a, p in zip("xyz", periodic) if p) if periodic.any() else "open"
         lines.append(f"N = {self.n} gas particles; BoxSize = {float(self.header['BoxSize']):.6g} code_length "
                      f"({boundary} boundaries)")
+        if self.sinks.n:
+            m = float(np.sum(self.sinks["Masses"])) if "Masses" in self.sinks else float("nan")
+            lines.append(f"{self.sinks.n} sink particles (/{SINKS}), total mass {m:.6g} code_mass = "
+                         f"{m * self.units.get('mass_g', np.nan) / MSUN_G:.6g} Msun; fields: "
+                         + ", ".join(self.sinks.fields))
         lines.append("code units: mass {:.6g} g, length {:.6g} cm, time {:.6g} s, velocity {:.6g} cm/s, "
                      "density {:.6g} g/cm^3, specific energy {:.6g} erg/g".format(
                          u["mass_g"], u["length_cm"], u["time_s"], u["velocity_cm_s"], u["density_g_cm3"],
@@ -158,7 +189,8 @@ def yt_load_kwargs(path):
 
 
 def load(path, fields=None):
-    """Reads the snapshot at `path`. `fields`: names to read (default: every dataset in /PartType0)."""
+    """Reads the snapshot at `path`. `fields`: gas datasets to read (default: every dataset in
+    /PartType0); the sinks' datasets (/PartType3) are always read whole."""
     if not os.path.exists(path):
         raise SnapshotError(f"cannot open snapshot '{path}': no such file")
     if os.path.isdir(path):
@@ -175,16 +207,9 @@ def load(path, fields=None):
         snap.units = {k: float(np.asarray(v).item()) for k, v in f["Units"].attrs.items()}
         if "Config" in f and "yaml" in f["Config"].attrs:
             snap.config = _text(f["Config"].attrs["yaml"])
-        gas = f[GAS]
-        names = list(gas.keys()) if fields is None else list(fields)
-        for name in names:
-            if name not in gas:
-                raise SnapshotError(f"snapshot '{path}': missing dataset '/{GAS}/{name}'")
-            dset = gas[name]
-            snap.fields[name] = dset[()]
-            snap.field_units[name] = _text(dset.attrs.get("units", ""))
-            snap.cgs_factor[name] = float(np.asarray(dset.attrs.get("cgs_conversion_factor", np.nan)).item())
-            snap.description[name] = _text(dset.attrs.get("description", ""))
+        snap.read(f[GAS], path, fields)
+        if SINKS in f:  # written only when there are sinks (/Header NumPart_Total[3] > 0)
+            snap.sinks.read(f[SINKS], path)
     return snap
 
 

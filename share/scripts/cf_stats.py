@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Read a cloudfall run's stats.csv and the run's unit system (shared by cf_rho_max.py, cf_energy.py).
+"""Read a cloudfall run's stats.csv and the run's unit system (shared by cf_rho_max.py, cf_energy.py,
+cf_sinks.py: also their CSV reading and PNG writing).
 
     import cf_stats
     st = cf_stats.load("out/run/stats.csv")     # or the run folder
@@ -119,40 +120,57 @@ def from_columns(columns, path="<memory>", units=None):
     return Stats(path, cols, units or units_from_mass_length(DEFAULT_MASS_MSUN, DEFAULT_LENGTH_PC), "given")
 
 
-def load(path, required=("time",)):
-    """Reads stats.csv (or <path>/stats.csv if path is a folder). Raises StatsError naming the file."""
-    if os.path.isdir(path):
-        path = os.path.join(path, "stats.csv")
+def read_table(path, kind="stats", error=StatsError, key="time"):
+    """The header and the rows (an N x columns float array) of one of a run's CSV tables
+    (stats.csv, sinks.csv). A partial last line (a run killed mid-write) is left out; a missing or
+    empty file, a header without the column `key` or any other malformed line raises `error`
+    naming the file."""
     if not os.path.exists(path):
-        raise StatsError(f"cannot open stats file '{path}': no such file")
+        raise error(f"cannot open {kind} file '{path}': no such file")
     try:
         with open(path, newline="", encoding="utf-8") as f:
             rows = list(csv.reader(f))
     except (OSError, UnicodeDecodeError) as e:
-        raise StatsError(f"cannot read stats file '{path}': {e}") from None
+        raise error(f"cannot read {kind} file '{path}': {e}") from None
     rows = [r for r in rows if r and any(c.strip() for c in r)]
     if not rows:
-        raise StatsError(f"stats file '{path}' is empty")
+        raise error(f"{kind} file '{path}' is empty")
     header = [h.strip() for h in rows[0]]
-    if "time" not in header:
-        raise StatsError(f"stats file '{path}': no header row with a 'time' column (not a cloudfall stats.csv?)")
+    if key not in header:
+        raise error(f"{kind} file '{path}': no header row with a '{key}' column (not a cloudfall {kind}.csv?)")
     data = []
     for lineno, r in enumerate(rows[1:], start=2):
         if len(r) != len(header):
             if lineno == len(rows):   # a run killed mid-write leaves a partial last line
                 break
-            raise StatsError(f"stats file '{path}', line {lineno}: {len(r)} fields, header has {len(header)}")
+            raise error(f"{kind} file '{path}', line {lineno}: {len(r)} fields, header has {len(header)}")
         try:
             data.append([float(c) if c.strip() else np.nan for c in r])
         except ValueError as e:
-            raise StatsError(f"stats file '{path}', line {lineno}: {e}") from None
-    arr = np.array(data, dtype=float).reshape(-1, len(header))
+            raise error(f"{kind} file '{path}', line {lineno}: {e}") from None
+    return header, np.array(data, dtype=float).reshape(-1, len(header))
+
+
+def load(path, required=("time",)):
+    """Reads stats.csv (or <path>/stats.csv if path is a folder). Raises StatsError naming the file."""
+    if os.path.isdir(path):
+        path = os.path.join(path, "stats.csv")
+    header, arr = read_table(path)
     columns = {h: arr[:, i] for i, h in enumerate(header)}
     for name in required:
         if name not in columns:
             raise StatsError(f"stats file '{path}': no column '{name}'")
     units, source = run_units(os.path.dirname(os.path.abspath(path)))
     return Stats(path, columns, units, source)
+
+
+def save_figure(fig, out):
+    """Writes a finished matplotlib figure to the PNG `out` (tight layout, 110 dpi) and closes it."""
+    import matplotlib.pyplot as plt
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
 
 
 def error_exit(prog, e):

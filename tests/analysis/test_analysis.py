@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Tests of the analysis scripts in share/scripts (cf_rho_max, cf_profiles, cf_fragments, cf_energy).
+"""Tests of the analysis scripts in share/scripts (cf_rho_max, cf_profiles, cf_fragments, cf_energy,
+cf_snapshot's and cf_project's sinks, cf_sinks).
 
     /usr/bin/python3 -m unittest discover -s tests/analysis -v
 
 Synthetic snapshots are written with h5py in the cloudfall layout (core/src/io/snapshot_hdf5.cpp):
 /Header GADGET attributes + Step, CodeVersion, Periodic, DomainLeftEdge/RightEdge; /PartType0
-datasets with units, cgs_conversion_factor, description; /Units; /Config attribute yaml.
+datasets with units, cgs_conversion_factor, description; /PartType3 (sinks) when given; /Units;
+/Config attribute yaml.
 """
 
 import math
@@ -26,7 +28,9 @@ sys.path.insert(0, SCRIPTS)
 import cf_energy  # noqa: E402
 import cf_fragments  # noqa: E402
 import cf_profiles  # noqa: E402
+import cf_project  # noqa: E402
 import cf_rho_max  # noqa: E402
+import cf_sinks  # noqa: E402
 import cf_snapshot  # noqa: E402
 import cf_stats  # noqa: E402
 
@@ -55,17 +59,44 @@ def all_units():
     return u
 
 
-def write_snapshot(path, pos, vel, mass, h, rho, u, temp=None, time=0.0, step=0):
-    """A snapshot in the cloudfall HDF5 layout."""
+def write_group(group, fields):
+    """Datasets (name, data, unit, cgs factor) with the attributes cloudfall writes."""
+    for name, data, unit, fac in fields:
+        d = group.create_dataset(name, data=np.asarray(data, dtype=np.int64 if name == "ParticleIDs" else float))
+        d.attrs["units"] = unit
+        d.attrs["cgs_conversion_factor"] = float(fac)
+        d.attrs["description"] = name
+        d.attrs["a_scaling"] = 0.0
+        d.attrs["h_scaling"] = 0.0
+
+
+def sink_fields(pos, vel, mass, first_id):
+    """/PartType3 as a run with the sink module writes it: the common fields and the sink module's."""
+    un = all_units()
+    k = len(mass)
+    ang = un["mass_g"] * un["length_cm"] * un["velocity_cm_s"]
+    return [("ParticleIDs", first_id + np.arange(k), "1", 1.0),
+            ("Coordinates", pos, "code_length", un["length_cm"]),
+            ("Velocities", vel, "code_velocity", un["velocity_cm_s"]),
+            ("Masses", mass, "code_mass", un["mass_g"]),
+            ("Softening", np.full(k, 0.01), "code_length", un["length_cm"]),
+            ("AccretionRadius", np.full(k, 0.005), "code_length", un["length_cm"]),
+            ("Spin", np.zeros((k, 3)), "code_mass*code_length*code_velocity", ang),
+            ("AccretedMass", 0.5 * np.asarray(mass), "code_mass", un["mass_g"])]
+
+
+def write_snapshot(path, pos, vel, mass, h, rho, u, temp=None, time=0.0, step=0, sinks=None):
+    """A snapshot in the cloudfall HDF5 layout; `sinks`: (positions, velocities, masses) of sink particles."""
     n = len(mass)
+    n_sinks = 0 if sinks is None else len(sinks[2])
     un = all_units()
     if temp is None:
         temp = u * 1.0e3
     with h5py.File(path, "w") as f:
         hd = f.create_group("Header")
         hd.attrs["Time"] = float(time)
-        hd.attrs["NumPart_ThisFile"] = np.array([n, 0, 0, 0, 0, 0], dtype=np.int32)
-        hd.attrs["NumPart_Total"] = np.array([n, 0, 0, 0, 0, 0], dtype=np.uint32)
+        hd.attrs["NumPart_ThisFile"] = np.array([n, 0, 0, n_sinks, 0, 0], dtype=np.int32)
+        hd.attrs["NumPart_Total"] = np.array([n, 0, 0, n_sinks, 0, 0], dtype=np.uint32)
         hd.attrs["NumPart_Total_HighWord"] = np.zeros(6, dtype=np.uint32)
         hd.attrs["MassTable"] = np.zeros(6)
         hd.attrs["NumFilesPerSnapshot"] = 1
@@ -97,13 +128,9 @@ def write_snapshot(path, pos, vel, mass, h, rho, u, temp=None, time=0.0, step=0)
             ("InternalEnergy", u, "code_specific_energy", un["specific_energy_erg_g"]),
             ("Temperature", temp, "K", 1.0),
         ]
-        for name, data, unit, fac in fields:
-            d = gas.create_dataset(name, data=np.asarray(data, dtype=np.int64 if name == "ParticleIDs" else float))
-            d.attrs["units"] = unit
-            d.attrs["cgs_conversion_factor"] = float(fac)
-            d.attrs["description"] = name
-            d.attrs["a_scaling"] = 0.0
-            d.attrs["h_scaling"] = 0.0
+        write_group(gas, fields)
+        if n_sinks:
+            write_group(f.create_group("PartType3"), sink_fields(*sinks, first_id=n))
     return path
 
 
@@ -465,6 +492,94 @@ class TestStats(Base):
 
 # -------------------------------------------------------------------------------------------------
 
+def write_sinks_csv(path, times, masses, partial_last_line=False):
+    """sinks.csv as the core writes it: one line per sink per row; masses[row][sink]."""
+    header = "step,time,id,mass,x,y,z,vx,vy,vz,AccretionRadius,Spin_x,Spin_y,Spin_z,AccretedMass"
+    with open(path, "w") as f:
+        f.write(header + "\n")
+        for row, (t, ms) in enumerate(zip(times, masses)):
+            for k, m in enumerate(ms):
+                values = [3 * row, t, 100 + k, m, 0.1 * k, 0, 0, 0, 0.5, 0, 0.005, 0, 0, 1e-4 * row, m - ms[0]]
+                f.write(",".join(repr(float(v)) if not isinstance(v, int) else str(v) for v in values) + "\n")
+        if partial_last_line:
+            f.write("30,3.0,100,0.")
+    return path
+
+
+class TestSinks(Base):
+    def sink_snapshot(self, name="snapshot_0002.h5"):
+        pos, m, rho, h = uniform_sphere(500, 0.9, 1.0, self.rng)
+        sinks = (np.array([[0.2, 0.1, 0.0], [-0.3, 0.0, 0.1]]), np.zeros((2, 3)), np.array([0.06, 0.04]))
+        return write_snapshot(os.path.join(self.tmp, name), pos, np.zeros_like(pos), m, h, rho, np.full(500, 0.01),
+                              time=0.7, sinks=sinks)
+
+    def test_snapshot_reads_sinks(self):
+        snap = cf_snapshot.load(self.sink_snapshot())
+        self.assertEqual(snap.n, 500)
+        self.assertEqual(snap.sinks.n, 2)
+        self.assertEqual(list(snap.sinks["ParticleIDs"]), [500, 501])
+        self.assertEqual(snap.sinks["Coordinates"].shape, (2, 3))
+        self.assertEqual(snap.sinks["Spin"].shape, (2, 3))
+        self.assertEqual(snap.sinks.field_units["Spin"], "code_mass*code_length*code_velocity")
+        np.testing.assert_allclose(snap.sinks.cgs("Masses"), np.array([0.06, 0.04]) * UNITS["mass_g"])
+        self.assertNotIn("AccretionRadius", snap)   # the gas has no sink fields
+        summary = snap.summary()
+        self.assertIn("2 sink particles (/PartType3), total mass 0.1 code_mass = 1000 Msun", summary)
+        self.assertIn("AccretionRadius", summary)
+        # without sinks: an empty set, and the summary says nothing of them
+        pos, m, rho, h = uniform_sphere(100, 1.0, 1.0, self.rng)
+        plain = cf_snapshot.load(write_snapshot(os.path.join(self.tmp, "plain.h5"), pos, pos * 0, m, h, rho, m * 0 + 1))
+        self.assertEqual(plain.sinks.n, 0)
+        self.assertNotIn("sink", plain.summary())
+
+    def test_project_marks_sinks(self):
+        path = self.sink_snapshot()
+        snap = cf_snapshot.load(path)
+        pos, area, label = cf_project.sink_markers(snap)
+        self.assertEqual(label, "2 sinks, 1000 Msun")
+        self.assertGreater(area[0], area[1])        # the heavier sink has the larger marker
+        self.assertEqual(pos.shape, (2, 3))
+        out = os.path.join(self.tmp, "picture.png")
+        code, so, err = run("cf_project.py", path, "-o", out)
+        self.assertEqual(code, 0, err)
+        self.assertPNG(out)
+        self.assertIsNone(cf_project.sink_markers(cf_snapshot.load(self.clumps_snapshot(k=1))))
+
+    def test_sinks_csv(self):
+        d = os.path.join(self.tmp, "run")
+        os.makedirs(d)
+        with open(os.path.join(d, "config.resolved.yaml"), "w") as f:
+            f.write(CONFIG)
+        times = np.linspace(0, 2, 6)
+        masses = [[0.01 + 0.01 * t, 0.02 + 0.005 * t] for t in times]
+        write_sinks_csv(os.path.join(d, "sinks.csv"), times, masses, partial_last_line=True)
+        r = cf_sinks.load(d)
+        self.assertEqual(sorted(r.sinks), [100, 101])
+        np.testing.assert_allclose(r.sinks[100]["time"], times)
+        np.testing.assert_allclose(r.sinks[101]["mass"], [m[1] for m in masses])
+        self.assertIn("Spin_z", r.columns)
+        self.assertEqual(r.final_masses()[0], (100, 2.0, 0.03))
+        out = os.path.join(self.tmp, "sinks.png")
+        code, so, err = run("cf_sinks.py", d, "-o", out)
+        self.assertEqual(code, 0, err)
+        self.assertPNG(out)
+        self.assertIn("sink 100: mass 0.03 code = 300 Msun at t = 2", so)
+        code, so, err = run("cf_sinks.py", os.path.join(d, "sinks.csv"), "--column", "AccretedMass", "-o", out)
+        self.assertEqual(code, 0, err)
+        code, so, err = run("cf_sinks.py", d, "--column", "Luminosity", "-o", out)
+        self.assertNotEqual(code, 0)
+        self.assertIn("no column 'Luminosity'", err)
+        # a run with the sink module but no sink yet: the header alone
+        empty = os.path.join(self.tmp, "empty")
+        os.makedirs(empty)
+        write_sinks_csv(os.path.join(empty, "sinks.csv"), [], [])
+        self.assertEqual(cf_sinks.load(empty).sinks, {})
+        code, so, err = run("cf_sinks.py", empty, "-o", out)
+        self.assertEqual(code, 0, err)
+
+
+# -------------------------------------------------------------------------------------------------
+
 class TestErrors(Base):
     def test_missing_files(self):
         missing = os.path.join(self.tmp, "no_such_dir", "snapshot_0009.h5")
@@ -473,7 +588,8 @@ class TestErrors(Base):
                              ("cf_profiles.py", ["rotation", missing]),
                              ("cf_profiles.py", ["axis-temperature", missing]),
                              ("cf_profiles.py", ["velocity-slice", missing]),
-                             ("cf_fragments.py", [missing, "--outdir", self.tmp])]:
+                             ("cf_fragments.py", [missing, "--outdir", self.tmp]),
+                             ("cf_sinks.py", [os.path.join(self.tmp, "no_such_dir", "sinks.csv")])]:
             code, so, err = run(script, *args, "-o" if script != "cf_fragments.py" else "--min-members",
                                 os.path.join(self.tmp, "x.png") if script != "cf_fragments.py" else 20)
             self.assertNotEqual(code, 0, f"{script} {args}")
@@ -499,7 +615,7 @@ class TestErrors(Base):
             self.assertNotIn("Traceback", err)
 
     def test_help(self):
-        for script in ("cf_rho_max.py", "cf_energy.py", "cf_profiles.py", "cf_fragments.py"):
+        for script in ("cf_rho_max.py", "cf_energy.py", "cf_profiles.py", "cf_fragments.py", "cf_sinks.py"):
             code, so, err = run(script, "--help")
             self.assertEqual(code, 0, err)
             self.assertIn("usage", so)
