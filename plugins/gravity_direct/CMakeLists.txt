@@ -14,7 +14,7 @@ target_include_directories(cf_bench_direct PRIVATE ${PROJECT_SOURCE_DIR}/sdk/inc
 
 if(CLOUDFALL_BUILD_TESTS OR NOT DEFINED CLOUDFALL_BUILD_TESTS)
   cloudfall_add_test(test_gravity_direct
-    SOURCES tests/test_direct_gravity.cpp src/direct_sum.cpp src/direct_gravity.cpp
+    SOURCES tests/test_direct_gravity.cpp tests/test_direct_sinks.cpp src/direct_sum.cpp src/direct_gravity.cpp
     LIBRARIES OpenMP::OpenMP_CXX cloudfall_gravity_active cloudfall_active_testing)
   target_include_directories(test_gravity_direct PRIVATE src)
   # The gravity time step against the analytic Kepler orbit (energy and period).

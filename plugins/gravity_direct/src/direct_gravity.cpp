@@ -14,14 +14,16 @@ ParamSpec DirectGravity::describe() {
   ParamSpec s("direct", "direct-summation self-gravity, cubic-spline softened (Price & Monaghan 2007), O(N^2)");
   s.choice("softening_mode", SofteningMode::Fixed,
            {{"fixed", SofteningMode::Fixed}, {"smoothing_length", SofteningMode::SmoothingLength}},
-           "fixed: one softening length; smoothing_length: eps_ij = (eps_i + eps_j)/2, eps_i = softening_factor * h_i "
-           "(other particle types: their own softening length)");
-  s.optional<double>("softening", 0.01, "softening length eps (kernel support 2 eps; Newtonian beyond) in fixed mode")
+           "fixed: one softening length for the gas; smoothing_length: eps_i = softening_factor * h_i. Other particle "
+           "types (sinks) soften with their own h in both; a pair of different lengths at eps_ij = (eps_i + eps_j)/2");
+  s.optional<double>("softening", 0.01,
+                     "softening length eps (kernel support 2 eps; Newtonian beyond) of the gas in fixed mode, and of "
+                     "another type's particle with h = 0")
       .unit("code")
       .min_exclusive(0.0);
   s.optional<double>("softening_factor", 1.0, "eps_i = softening_factor * h_i in smoothing_length mode")
       .min_exclusive(0.0);
-  declare_gravity_time_step(s, "the particle's softening length (softening, or softening_factor * h; other types: h)");
+  declare_gravity_time_step(s, "the particle's softening length (gas: softening, or softening_factor * h; other types: h)");
   s.only_with("softening", "softening_mode", "fixed");
   s.only_with("softening_factor", "softening_mode", "smoothing_length");
   return s;
@@ -47,17 +49,31 @@ void DirectGravity::accelerations(State& s) {
   gy_.resize(n);
   gz_.resize(n);
   phi_.resize(n);
+  // ε_i: gas softening (fixed) or softening_factor × h_i; every other type its own h (a sink's
+  // softening length; h = 0 takes `softening` in the fixed mode, type_softening.hpp). With one
+  // length for every particle the fixed loop runs (a gas-only run, bit for bit as before);
+  // otherwise the per-particle one, ε_ij = ½(ε_i + ε_j).
+  const std::size_t n_gas = massive_.n_gas;
+  const bool fixed = mode_ == SofteningMode::Fixed;
   if (mode_ == SofteningMode::SmoothingLength) {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n_gas; ++i) {
       if (!(massive_.h[i] > 0))
-        throw Error("gravity direct: softening_mode smoothing_length needs h > 0, a " +
-                    std::string(particle_type_name(massive_.type_of(i))) + " particle has h = " +
+        throw Error("gravity direct: softening_mode smoothing_length needs h > 0, a gas particle has h = " +
                     std::to_string(massive_.h[i]) +
                     " (is a hydro module setting h? Without one use softening_mode: fixed)");
-      eps_[i] = i < massive_.n_gas ? softening_factor_ * massive_.h[i] : massive_.h[i];
+      eps_[i] = softening_factor_ * massive_.h[i];
     }
   } else {
-    std::fill(eps_.begin(), eps_.end(), softening_);
+    std::fill(eps_.begin(), eps_.begin() + static_cast<std::ptrdiff_t>(n_gas), softening_);
+  }
+  const gravity_active::TypeSoftening others = gravity_active::type_softening(
+      massive_, n_gas, n, fixed ? softening_ : 0.0, fixed ? "direct" : "direct (softening_mode smoothing_length)",
+      eps_.data() + n_gas);
+  const bool uniform = fixed && others.uniform;
+  if (others.defaulted && !warned_defaulted_ && s.log) {
+    s.log->warn(gravity_active::defaulted_softening_message(massive_, n_gas, n, "direct",
+                                                            "softening = " + std::to_string(softening_)));
+    warned_defaulted_ = true;
   }
   direct_gravity::DirectSumInput in;
   in.x = massive_.x;
@@ -66,7 +82,7 @@ void DirectGravity::accelerations(State& s) {
   in.m = massive_.m;
   in.eps = eps_.data();
   in.n = n;
-  in.mode = mode_;
+  in.mode = uniform ? SofteningMode::Fixed : SofteningMode::SmoothingLength;
   in.eps_fixed = softening_;
   in.G = 1.0;  // code units (docs/physics/initial_conditions.md §1)
   active_.gather(s);
@@ -82,7 +98,7 @@ void DirectGravity::accelerations(State& s) {
   // gravitational accelerations, with ε_i the particle's own softening length: the kernel's h, half
   // its support (the force is Newtonian beyond 2 ε; docs/physics/gravity.md §4).
   // Individual time steps: each particle's value from its own last evaluation.
-  const bool per_particle = mode_ == SofteningMode::SmoothingLength;
+  const bool per_particle = !uniform;
   steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), per_particle ? eps_.data() : nullptr, softening_);
   if (active_.all())
     dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(),

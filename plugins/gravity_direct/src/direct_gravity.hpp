@@ -11,6 +11,7 @@
 
 #include "direct_sum.hpp"
 #include "gravity_active.hpp"
+#include "type_softening.hpp"
 
 namespace cloudfall::plugins {
 
@@ -38,6 +39,7 @@ class DirectGravity final : public Gravity {
   double softening_factor_;  // ε_i = factor × h_i
   double dt_accuracy_;       // η of the time step (2 η ε_i / |g_i|)^½; 0: no limit
   double dt_limit_ = std::numeric_limits<double>::infinity();  // that limit at the last evaluation
+  bool warned_defaulted_ = false;  // said once: particles of other types with h = 0 take `softening`
   std::vector<double> eps_, gx_, gy_, gz_, phi_;  // scratch
   MassiveParticles massive_;
   gravity_active::ActiveMassive active_;

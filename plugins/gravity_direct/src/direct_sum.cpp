@@ -21,18 +21,6 @@
 namespace cloudfall::direct_gravity {
 namespace {
 
-// 1/r and 1/ε for the symmetric ε_ij = ½(ε_i + ε_j), with one division: t = 1/(ε r).
-struct Inverses {
-  double rinv, einv;
-};
-
-CF_ALWAYS_INLINE inline Inverses symmetric_inverses(double r2, double ei, double ej) {
-  const double e = 0.5 * (ei + ej);
-  const double r = std::sqrt(r2);
-  const double t = 1.0 / (e * r);
-  return {e * t, r * t};
-}
-
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CF_DIRECT_NO_CLONES)
 #define CF_DIRECT_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
@@ -91,7 +79,7 @@ void rows_symmetric(const DirectSumInput& in, std::size_t r0, std::size_t r1, do
     for (std::size_t j = 0; j < n; ++j) {
       const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
       const double r2 = std::max(dx * dx + dy * dy + dz * dz, min_r2);
-      const Inverses inv = symmetric_inverses(r2, ei, eps[j]);
+      const PairInverses inv = mean_softening_inverses(r2, ei, eps[j]);
       const SoftenedPair k = softened_pair(r2, inv.rinv, inv.einv);
       const double mf = m[j] * k.force;
       sx += mf * dx;
@@ -99,7 +87,7 @@ void rows_symmetric(const DirectSumInput& in, std::size_t r0, std::size_t r1, do
       sz += mf * dz;
       sp += m[j] * k.potential;
     }
-    const Inverses self_inv = symmetric_inverses(min_r2, ei, ei);
+    const PairInverses self_inv = mean_softening_inverses(min_r2, ei, ei);
     const double self = softened_pair(min_r2, self_inv.rinv, self_inv.einv).potential;
     gx[i] = in.G * sx;
     gy[i] = in.G * sy;

@@ -11,6 +11,8 @@ enum class SofteningMode {
   Fixed,           // one ε for every pair
   SmoothingLength  // ε_ij = ½(ε_i + ε_j), ε_i = factor × h_i
 };
+// In direct_sum, SmoothingLength means "a length per particle, ε_ij = ½(ε_i + ε_j)": the plugin also
+// uses it in its fixed mode when other particle types (sinks) bring their own softening lengths.
 
 // The sources are N particles (structure of arrays); the field points are the same particles, or
 // the subset rows[0..n_rows) of them (individual time steps: the active ones).
@@ -19,7 +21,7 @@ struct DirectSumInput {
   const double* y = nullptr;
   const double* z = nullptr;
   const double* m = nullptr;
-  const double* eps = nullptr;  // per-particle ε_i (SmoothingLength mode only)
+  const double* eps = nullptr;  // per-particle ε_i (SmoothingLength only)
   std::size_t n = 0;
   SofteningMode mode = SofteningMode::Fixed;
   double eps_fixed = 0;         // Fixed mode

@@ -6,7 +6,9 @@
 
 namespace cloudfall::direct_gravity {
 
+using softened_gravity::mean_softening_inverses;
 using softened_gravity::min_r2;
+using softened_gravity::PairInverses;
 using softened_gravity::softened_pair;
 using softened_gravity::softened_pair_at;
 using softened_gravity::SoftenedPair;

@@ -68,6 +68,21 @@ CF_ALWAYS_INLINE inline SoftenedPair softened_pair(double r2, double rinv, doubl
   return {f, p};
 }
 
+// 1/r and 1/ε for a pair of different softening lengths, symmetrised as ε_ij = ½(ε_i + ε_j) (the rule of
+// `direct`, and of `tree` with fixed lengths), with one division: t = 1/(ε r), 1/r = ε t, 1/ε = r t. The
+// result is bit-identical for (ε_i, ε_j) and (ε_j, ε_i) (the sum commutes), so a pair evaluated in both of
+// its rows gets the same force factor F, and equal and opposite forces.
+struct PairInverses {
+  double rinv, einv;
+};
+
+CF_ALWAYS_INLINE inline PairInverses mean_softening_inverses(double r2, double ei, double ej) {
+  const double e = 0.5 * (ei + ej);
+  const double r = std::sqrt(r2);
+  const double t = 1.0 / (e * r);
+  return {e * t, r * t};
+}
+
 // Convenience scalar form for a separation r and softening ε (tests, diagnostics).
 inline SoftenedPair softened_pair_at(double r, double eps) {
   const double r2 = std::max(r * r, min_r2);

@@ -213,4 +213,26 @@ ActiveGravityReport check_active_gravity(Gravity& g, std::size_t n_gas, unsigned
   return r;
 }
 
+// Individual time steps with only sinks active, on their own bins (all of them but the last; no gas):
+// g (set up for s) evaluates s with every particle active, then with those only. Returns how many
+// particles of the gas and the sinks differ bit for bit from what they should have (the full
+// evaluation's a and phi for the active sinks; for every other particle what it had).
+template <class Gravity>
+std::size_t sinks_only_active_mismatches(Gravity& g, State& s) {
+  ActiveSelection sel;
+  sel.install_all(s);
+  g.accelerations(s);
+  ParticleSet& sinks = s.particles.sinks();
+  const GravityFields full_gas(s.particles), full_sinks(sinks);
+  sel.select(ParticleType::Gas, s.particles.size(), [](std::size_t) { return false; });
+  sel.select(ParticleType::Sink, sinks.size(), [&](std::size_t i) { return i + 1 < sinks.size(); });
+  sel.install(s);
+  prepare_active_evaluation(s.particles, sel.mask(ParticleType::Gas));
+  prepare_active_evaluation(sinks, sel.mask(ParticleType::Sink));
+  const GravityFields before_gas(s.particles), before_sinks(sinks);
+  g.accelerations(s);
+  return gravity_mismatches(s.particles, sel.mask(ParticleType::Gas), full_gas, before_gas) +
+         gravity_mismatches(sinks, sel.mask(ParticleType::Sink), full_sinks, before_sinks);
+}
+
 }  // namespace cloudfall::testing
