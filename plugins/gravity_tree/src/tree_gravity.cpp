@@ -13,9 +13,10 @@ ParamSpec TreeGravity::describe() {
   ParamSpec s("tree", "Barnes-Hut tree self-gravity with quadrupole moments, cubic-spline softened (Price & Monaghan "
                       "2007), O(N log N)");
   s.optional<double>("softening", 0.01,
-                     "softening length eps (kernel support 2 eps; Newtonian beyond), the same for every particle; "
-                     "adaptive: eps_i = h_i with the Price & Monaghan (2007) correction terms (other particle types: "
-                     "their own h). Default: adaptive when hydro.smoothing is adaptive, else 0.01")
+                     "softening length eps (kernel support 2 eps; Newtonian beyond) of the gas (other particle types, "
+                     "e.g. sinks: their own h, pairs at (eps_i + eps_j)/2; h = 0: this length); adaptive: eps_i = h_i "
+                     "with the Price & Monaghan (2007) correction terms (other particle types: their own h). Default: "
+                     "adaptive when hydro.smoothing is adaptive, else 0.01")
       .unit("code")
       .min_exclusive(0.0)
       .or_words({"adaptive"})
@@ -41,7 +42,7 @@ ParamSpec TreeGravity::describe() {
       .max(0.1);
   s.only_with("force_accuracy", "opening", "relative");
   s.optional<long long>("group_size", 64, "most particles in a group (one tree walk per group)").range(1, 4096);
-  declare_gravity_time_step(s, "the particle's softening length (softening, or h in adaptive mode)");
+  declare_gravity_time_step(s, "the particle's softening length (gas: softening, or h in adaptive mode; other types: h)");
   return s;
 }
 
@@ -80,23 +81,36 @@ void TreeGravity::accelerations(State& s) {
   in.m = massive_.m;
   in.n = n;
   in.n_gas = massive_.n_gas;
+  eps_.resize(n);
+  // ε_i of the other types (sinks): their own h (type_softening.hpp; h = 0 takes `softening` when it
+  // is a length). With a fixed length and every other particle's equal to it (a gas-only run) the
+  // one-ε loop runs, bit for bit as before; otherwise each particle has its own length.
+  const std::size_t n_gas = massive_.n_gas;
+  const gravity_active::TypeSoftening others = gravity_active::type_softening(
+      massive_, n_gas, n, adaptive ? 0.0 : options_.eps_fixed, adaptive ? "tree (softening: adaptive)" : "tree",
+      eps_.data() + n_gas);
+  if (others.defaulted && !warned_defaulted_ && s.log) {
+    s.log->warn(gravity_active::defaulted_softening_message(massive_, n_gas, n, "tree",
+                                                            "softening = " + std::to_string(options_.eps_fixed)));
+    warned_defaulted_ = true;
+  }
+  tree_gravity::WalkOptions opt = options_;
+  const bool per_particle = adaptive || !others.uniform;
   if (adaptive) {
-    eps_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n_gas; ++i) {
       if (!(massive_.h[i] > 0))
-        throw Error("gravity tree: softening: adaptive needs h > 0, a " +
-                    std::string(particle_type_name(massive_.type_of(i))) + " particle has h = " +
+        throw Error("gravity tree: softening: adaptive needs h > 0, a gas particle has h = " +
                     std::to_string(massive_.h[i]) +
-                    " (adaptive softening needs a hydro module with smoothing: adaptive that sets h and rho, and "
-                    "a softening length h for the other particle types; otherwise give softening a length)");
+                    " (adaptive softening needs a hydro module with smoothing: adaptive that sets h and rho; "
+                    "otherwise give softening a length)");
       eps_[i] = massive_.h[i];
     }
-    for (std::size_t i = 0; i < massive_.n_gas; ++i)
-      if (!(p.rho[i] > 0))
-        throw Error("gravity tree: softening: adaptive needs the gas density, gas particle " + std::to_string(i) +
-                    " has rho = " + std::to_string(p.rho[i]) +
-                    " (is a hydro module with smoothing: adaptive in the run? Otherwise give softening a length)");
-    in.eps = eps_.data();
+  } else if (per_particle) {
+    opt.softening = Softening::PerParticle;
+    std::fill(eps_.begin(), eps_.begin() + static_cast<std::ptrdiff_t>(n_gas), options_.eps_fixed);
+  }
+  if (per_particle) in.eps = eps_.data();
+  if (adaptive) {
     in.rho = p.rho.data();
     // One h for every gas particle is the mark of a global-h hydro, whose h does not follow
     // h = eta (m/rho)^(1/3): the correction terms (which assume it) are then wrong. Said once.
@@ -112,7 +126,6 @@ void TreeGravity::accelerations(State& s) {
       }
     }
   }
-  tree_gravity::WalkOptions opt = options_;
   opt.a_old = relative_ && a_old_.size() == n ? a_old_.data() : nullptr;  // none yet (or the set changed): geometric
   active_.gather(s);  // individual time steps: the active particles only
   solver_.compute(in, opt, gx_.data(), gy_.data(), gz_.data(), phi_.data(), active_.mask());
@@ -129,10 +142,11 @@ void TreeGravity::accelerations(State& s) {
   // The time step of gravity_time_step.hpp over every massive particle, from this evaluation's
   // gravitational accelerations, with ε_i the particle's own softening length (docs/physics/gravity.md §4).
   // Individual time steps: each particle's value from its own last evaluation.
-  steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), adaptive ? eps_.data() : nullptr, options_.eps_fixed);
+  steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), per_particle ? eps_.data() : nullptr,
+                options_.eps_fixed);
   if (active_.all())
     dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(),
-                                                                                adaptive ? eps_.data() : nullptr,
+                                                                                per_particle ? eps_.data() : nullptr,
                                                                                 options_.eps_fixed));
   else
     dt_limit_ = steps_.dt_limit(dt_accuracy_);

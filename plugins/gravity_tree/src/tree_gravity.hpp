@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gravity_active.hpp"
+#include "type_softening.hpp"
 #include "tree_walk.hpp"
 
 namespace cloudfall::plugins {
@@ -40,6 +41,7 @@ class TreeGravity final : public Gravity {
   double dt_limit_ = std::numeric_limits<double>::infinity();  // that limit at the last evaluation
   bool relative_ = false;      // opening: relative
   bool warned_global_h_ = false;  // the adaptive-softening-with-global-h warning was given
+  bool warned_defaulted_ = false;  // said once: particles of other types with h = 0 take `softening`
   std::vector<double> a_old_;  // relative: |g| of every massive particle at the last evaluation (massive order)
   std::vector<double> eps_, gx_, gy_, gz_, phi_;               // scratch
   MassiveParticles massive_;

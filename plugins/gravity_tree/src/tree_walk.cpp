@@ -101,17 +101,17 @@ CF_ALWAYS_INLINE inline Out multipoles(const Lists& l, double px, double py, dou
   return {sx, sy, sz, sp};
 }
 
-// The sorted per-point arrays the interaction loops read (adaptive: 1/ε, gas weight, ζ/Ω).
+// The sorted per-point arrays the interaction loops read (adaptive: 1/ε, gas weight, ζ/Ω; per-particle: ε).
 struct Points {
-  const double *x, *y, *z, *m, *einv, *gas, *zo;
+  const double *x, *y, *z, *m, *einv, *gas, *zo, *eps;
 };
 
 // Points [k0, k1) of one group (only those with act[k] != 0 when act is given): the near pairs, then
-// the multipoles. Fixed softening: one ε (einv_fixed).
+// the multipoles. Fixed softening: one ε (einv_fixed). Per-particle: ε_ij = ½(ε_i + ε_j), as in `direct`.
 // Adaptive: the pair potential ½[φ(r, ε_i) + φ(r, ε_j)] and its force, plus the correction term between
 // gas particles (gravity.md eq. 5.6):
 //   a_i += (G/2) Σ_j m_j [ (ζ_i/Ω_i) W'(r, h_i)/r + (ζ_j/Ω_j) W'(r, h_j)/r ] d.
-template <bool Adaptive>
+template <Softening S>
 CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0,
                                       std::uint32_t k1, double einv_fixed, double G, double* gx, double* gy, double* gz,
                                       double* phi) {
@@ -122,20 +122,30 @@ CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, const std
   const double* __restrict einv = l.einv.data();
   const double* __restrict gas = l.gas.data();
   const double* __restrict zo = l.zo.data();
+  const double* __restrict eps = l.eps.data();
   const std::size_t nn = l.n_near;
   const double rinv0 = 1.0 / std::sqrt(min_r2);
+  constexpr bool Adaptive = S == Softening::Adaptive, Mean = S == Softening::PerParticle;
   for (std::uint32_t k = k0; k < k1; ++k) {
     if (act && !act[k]) continue;
     const double xi = P.x[k], yi = P.y[k], zi = P.z[k];
     const double ei = Adaptive ? P.einv[k] : einv_fixed;
     const double zoi = Adaptive ? P.zo[k] : 0.0, gi = Adaptive ? P.gas[k] : 0.0;
+    const double eps_i = Mean ? P.eps[k] : 0.0;
     double sx = 0, sy = 0, sz = 0, sp = 0;
 #pragma omp simd reduction(+ : sx, sy, sz, sp)
     for (std::size_t j = 0; j < nn; ++j) {
       const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
       const double r2 = std::max(dx * dx + dy * dy + dz * dz, min_r2);
-      const double rinv = 1.0 / std::sqrt(r2);
-      const softened_gravity::SoftenedPair a = softened_pair(r2, rinv, ei);
+      double rinv, einv_ij = ei;
+      if constexpr (Mean) {
+        const softened_gravity::PairInverses inv = softened_gravity::mean_softening_inverses(r2, eps_i, eps[j]);
+        rinv = inv.rinv;
+        einv_ij = inv.einv;
+      } else {
+        rinv = 1.0 / std::sqrt(r2);
+      }
+      const softened_gravity::SoftenedPair a = softened_pair(r2, rinv, einv_ij);
       double f = a.force, p = a.potential;
       if constexpr (Adaptive) {
         const double r = r2 * rinv;
@@ -151,8 +161,14 @@ CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, const std
       sz += mf * dz;
       sp += m[j] * p;
     }
-    const softened_gravity::SoftenedPair own = softened_pair(min_r2, rinv0, ei);  // the own pair, in the sum
-    const double self = Adaptive ? 0.5 * (own.potential + own.potential) : own.potential;
+    double self;  // the own pair's potential, in the sum
+    if constexpr (Mean) {
+      const softened_gravity::PairInverses inv = softened_gravity::mean_softening_inverses(min_r2, eps_i, eps_i);
+      self = softened_pair(min_r2, inv.rinv, inv.einv).potential;
+    } else {
+      const softened_gravity::SoftenedPair own = softened_pair(min_r2, rinv0, ei);
+      self = Adaptive ? 0.5 * (own.potential + own.potential) : own.potential;
+    }
     const Out far = multipoles(l, xi, yi, zi);
     gx[k] = G * (sx + far.gx);
     gy[k] = G * (sy + far.gy);
@@ -164,13 +180,19 @@ CF_ALWAYS_INLINE inline void interact(const Lists& l, const Points& P, const std
 CF_TREE_CLONES
 void interact_fixed(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0, std::uint32_t k1,
                     double einv, double G, double* gx, double* gy, double* gz, double* phi) {
-  interact<false>(l, P, act, k0, k1, einv, G, gx, gy, gz, phi);
+  interact<Softening::Fixed>(l, P, act, k0, k1, einv, G, gx, gy, gz, phi);
+}
+
+CF_TREE_CLONES
+void interact_per_particle(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0,
+                           std::uint32_t k1, double G, double* gx, double* gy, double* gz, double* phi) {
+  interact<Softening::PerParticle>(l, P, act, k0, k1, 0.0, G, gx, gy, gz, phi);
 }
 
 CF_TREE_CLONES
 void interact_adaptive(const Lists& l, const Points& P, const std::uint8_t* act, std::uint32_t k0, std::uint32_t k1,
                        double G, double* gx, double* gy, double* gz, double* phi) {
-  interact<true>(l, P, act, k0, k1, 0.0, G, gx, gy, gz, phi);
+  interact<Softening::Adaptive>(l, P, act, k0, k1, 0.0, G, gx, gy, gz, phi);
 }
 
 // Points [k0, k1) of one group: Σ_j m_j ∂W(r, h_i)/∂h_i over the gas (own point included: the density
@@ -209,7 +231,7 @@ void TreeGravitySolver::walk(std::size_t group, const WalkOptions& opt, bool nea
   const WalkNode& g = nodes[group];
   const double eps_g = g.h_max;
   const double *X = tree_.xs(), *Y = tree_.ys(), *Z = tree_.zs(), *M = tree_.ms();
-  const double *EI = einv_s_.data(), *GS = gas_s_.data(), *ZO = zo_s_.data();
+  const double *EI = einv_s_.data(), *GS = gas_s_.data(), *ZO = zo_s_.data(), *ES = eps_s_.data();
   l.n_near = l.n_nodes = 0;
   for (int d = 0; d < 3; ++d) l.gc[d] = g.c[d];
   // Relative criterion: the smallest |a_old| of the group's points.
@@ -263,7 +285,7 @@ void TreeGravitySolver::walk(std::size_t group, const WalkOptions& opt, bool nea
     }
     const std::size_t j0 = l.n_near, cnt = nd.count;
     if (l.x.size() < j0 + cnt) {
-      for (auto* v : {&l.x, &l.y, &l.z, &l.m, &l.einv, &l.gas, &l.zo}) ensure(*v, j0 + cnt);
+      for (auto* v : {&l.x, &l.y, &l.z, &l.m, &l.einv, &l.gas, &l.zo, &l.eps}) ensure(*v, j0 + cnt);
     }
     std::copy(X + nd.first, X + nd.first + cnt, l.x.data() + j0);
     std::copy(Y + nd.first, Y + nd.first + cnt, l.y.data() + j0);
@@ -273,6 +295,8 @@ void TreeGravitySolver::walk(std::size_t group, const WalkOptions& opt, bool nea
       std::copy(EI + nd.first, EI + nd.first + cnt, l.einv.data() + j0);
       std::copy(GS + nd.first, GS + nd.first + cnt, l.gas.data() + j0);
       std::copy(ZO + nd.first, ZO + nd.first + cnt, l.zo.data() + j0);
+    } else if (opt.softening == Softening::PerParticle) {
+      std::copy(ES + nd.first, ES + nd.first + cnt, l.eps.data() + j0);
     }
     l.n_near += cnt;
     i = nd.next;
@@ -320,7 +344,9 @@ void TreeGravitySolver::compute(const Sources& in, const WalkOptions& opt, doubl
   if (n == 0) return;
   auto t0 = std::chrono::steady_clock::now();
   const double* eps = in.eps;
-  if (!adaptive) {
+  if (opt.softening == Softening::PerParticle && !eps)
+    throw Error("gravity tree: per-particle softening without the lengths");
+  if (opt.softening == Softening::Fixed) {
     if (!(opt.eps_fixed > 0)) throw Error("gravity tree: the softening must be > 0");
     fixed_eps_.assign(n, opt.eps_fixed);
     eps = fixed_eps_.data();
@@ -415,7 +441,8 @@ void TreeGravitySolver::compute(const Sources& in, const WalkOptions& opt, doubl
   }
 
   t0 = std::chrono::steady_clock::now();
-  const Points P{tree_.xs(), tree_.ys(), tree_.zs(), tree_.ms(), einv_s_.data(), gas_s_.data(), zo_s_.data()};
+  const Points P{tree_.xs(),     tree_.ys(),    tree_.zs(),    tree_.ms(),
+                 einv_s_.data(), gas_s_.data(), zo_s_.data(), eps_s_.data()};
   const std::vector<std::uint32_t>& walk_groups = *to_walk;
   const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(walk_groups.size());
   double nodes_total = 0, pairs_total = 0;
@@ -430,6 +457,9 @@ void TreeGravitySolver::compute(const Sources& in, const WalkOptions& opt, doubl
       if (adaptive)
         interact_adaptive(l, P, act, g.first, g.first + g.count, opt.G, gx_s_.data(), gy_s_.data(), gz_s_.data(),
                           phi_s_.data());
+      else if (opt.softening == Softening::PerParticle)
+        interact_per_particle(l, P, act, g.first, g.first + g.count, opt.G, gx_s_.data(), gy_s_.data(), gz_s_.data(),
+                              phi_s_.data());
       else
         interact_fixed(l, P, act, g.first, g.first + g.count, 1.0 / opt.eps_fixed, opt.G, gx_s_.data(),
                        gy_s_.data(), gz_s_.data(), phi_s_.data());

@@ -7,7 +7,9 @@
 // No allocation per group or pair: every thread keeps its lists from group to group and evaluation to
 // evaluation.
 //
-// Softening. Fixed: one ε for every pair. Adaptive: ε_i = h_i (the gas's smoothing length; other
+// Softening. Fixed: one ε for every pair. PerParticle: fixed lengths that differ between particles (the
+// gas's one length and the sinks' own), the pair softened with ε_ij = ½(ε_i + ε_j) as `direct` does it,
+// so that the two compute the same pair forces. Adaptive: ε_i = h_i (the gas's smoothing length; other
 // particle types their own length), the pair potential symmetrised as ½[φ(r, ε_i) + φ(r, ε_j)], and the
 // gas feel the correction term of Price & Monaghan (2007) that makes the force the exact gradient of
 // the potential energy when h follows the density (the solver computes Ω_i and ζ_i itself from the
@@ -26,8 +28,9 @@
 namespace cloudfall::tree_gravity {
 
 enum class Softening {
-  Fixed,    // one ε for every pair
-  Adaptive  // ε_i = h_i, with the Price & Monaghan (2007) correction terms for the gas
+  Fixed,        // one ε for every pair
+  PerParticle,  // ε_i per particle (Sources::eps), pair ε_ij = ½(ε_i + ε_j); no correction terms
+  Adaptive      // ε_i = h_i, with the Price & Monaghan (2007) correction terms for the gas
 };
 
 struct WalkOptions {
@@ -48,7 +51,7 @@ struct WalkOptions {
 // The sources, which are also the field points (structure of arrays, n entries; the first n_gas are gas).
 struct Sources {
   const double *x = nullptr, *y = nullptr, *z = nullptr, *m = nullptr;
-  const double* eps = nullptr;  // adaptive: per-particle softening length (gas: h); fixed: unused
+  const double* eps = nullptr;  // adaptive, per-particle: each softening length (adaptive gas: h); fixed: unused
   const double* rho = nullptr;  // adaptive: the gas density (n_gas entries) behind h = η (m/ρ)^(1/3)
   std::size_t n = 0;
   std::size_t n_gas = 0;
@@ -84,8 +87,8 @@ class TreeGravitySolver {
 
   // Per-thread lists of one group (public for the kernel functions in tree_walk.cpp).
   struct Lists {
-    // near points: position, mass, 1/ε, gas weight (1 or 0), ζ/Ω
-    std::vector<double> x, y, z, m, einv, gas, zo;
+    // near points: position, mass, 1/ε, gas weight (1 or 0), ζ/Ω; ε (per-particle softening)
+    std::vector<double> x, y, z, m, einv, gas, zo, eps;
     // accepted nodes, in single precision (tree_walk.cpp, "Precision"): centre of mass relative to
     // the group's box centre gc, mass, quadrupole xx, xy, xz, yy, yz, zz
     std::vector<float> cx, cy, cz, cm, q0, q1, q2, q3, q4, q5;

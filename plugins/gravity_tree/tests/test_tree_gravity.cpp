@@ -22,6 +22,7 @@
 #include "tree_walk.hpp"
 #include "validation_support.hpp"
 #include "active_selection.hpp"
+#include "gravity_reference.hpp"
 
 using namespace cloudfall;
 using cloudfall::plugins::TreeGravity;
@@ -216,11 +217,78 @@ TEST_CASE("tree gravity: gas and sinks: force on every massive type, against dir
     sinks.id[i] = 10000 + static_cast<std::int64_t>(i);
     sinks.x[i] *= 0.5, sinks.y[i] *= 0.5, sinks.z[i] *= 0.5;
   }
+  // The sinks' own h (0.05) against the gas's 0.02: both modules soften each pair at (eps_i + eps_j)/2.
   const Errors e = tree_vs_direct(s, {{"softening", 0.02}}, 0.02);
   INFO("force median " << e.median << ", p99 " << e.p99 << "; potential median " << e.phi_median);
   CHECK(e.median < 5e-4);
   CHECK(e.p99 < 5e-3);
   CHECK(e.phi_median < 1e-4);
+}
+
+// Sinks of three softening lengths (0.005, 0.02, 0.08; gas 0.01) in a fixed-softening run: every pair
+// at eps_ij = (eps_i + eps_j)/2, as `direct` does it. At theta = 0 every pair is exact: the brute-force
+// sum to round-off (1e-12 of each row's scale, as in direct's test) and Σ m a to round-off; at the
+// default theta, `direct` within the issue's accuracy goals, for the sinks too.
+TEST_CASE("tree gravity: gas and sinks of different softenings: brute force at theta 0, direct at the default",
+          "[gravity_tree]") {
+  State s;
+  testing::gas_with_sinks(s.particles, 3000, 13);
+  const auto eps_of = [&](ParticleType t, std::size_t i) { return t == ParticleType::Gas ? 0.01 : s.particles.sinks().h[i]; };
+  {
+    State a = s;
+    TreeGravity g = make_tree({{"softening", 0.01}, {"opening_angle", 0.0}});
+    g.setup(a);
+    g.accelerations(a);
+    const testing::ReferenceField ref =
+        testing::reference_sum(testing::reference_points(a.particles, eps_of), testing::mean_softening);
+    const auto gas = testing::reference_deviation(ref, 0, a.particles);
+    const auto sinks = testing::reference_deviation(ref, 3000, a.particles.sinks());
+    INFO("theta 0: gas " << gas.force << " / " << gas.potential << ", sinks " << sinks.force << " / " << sinks.potential);
+    CHECK(std::max(gas.force, gas.potential) < 1e-12);
+    CHECK(std::max(sinks.force, sinks.potential) < 1e-12);
+    const double rel = testing::relative_momentum_change(a.particles);
+    INFO("|sum m a| / sum m|a| = " << rel);
+    CHECK(rel < 1e-14);
+  }
+  const Errors e = tree_vs_direct(s, {{"softening", 0.01}}, 0.01);
+  State a = s, b = s;
+  TreeGravity tree = make_tree({{"softening", 0.01}});
+  tree.setup(a);
+  tree.accelerations(a);
+  DirectByName direct({{"softening", 0.01}});
+  direct.gravity->setup(b);
+  direct.gravity->accelerations(b);
+  std::vector<double> ef, ep;
+  add_errors(a.particles.sinks(), b.particles.sinks(), ef, ep);
+  const double sink_max = *std::max_element(ef.begin(), ef.end());
+  INFO("default theta: median " << e.median << ", p99 " << e.p99 << "; sinks' largest " << sink_max);
+  CHECK(e.median < 5e-4);
+  CHECK(e.p99 < 5e-3);
+  CHECK(sink_max < 5e-3);
+}
+
+// Adaptive softening: a sink softens with its own h, the pair kernel is the mean of the two kernels
+// (gravity.md §5.3), and the correction terms are between gas particles only, so a sink's row is
+// Σ_j m_j ½[F(r, eps_s) + F(r, eps_j)] d and every potential Σ_j m_j ½[phi(r, eps_i) + phi(r, eps_j)]:
+// at theta = 0 the brute-force sums to round-off.
+TEST_CASE("tree gravity: adaptive softening: the sinks' rows against a brute-force sum", "[gravity_tree]") {
+  State s;
+  testing::gas_with_sinks(s.particles, 2000, 17);
+  Particles& p = s.particles;
+  p.rho.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) p.rho[i] = p.m[i] * std::pow(1.2 / p.h[i], 3);  // h = 1.2 (m/rho)^(1/3)
+  TreeGravity g = make_tree({{"softening", ParamValue(std::string("adaptive"))}, {"opening_angle", 0.0}});
+  g.setup(s);
+  g.accelerations(s);
+  const auto eps_of = [&](ParticleType t, std::size_t i) { return p.of(t).h[i]; };
+  const testing::ReferenceField ref = testing::reference_sum(testing::reference_points(p, eps_of), testing::mean_kernel);
+  const auto sinks = testing::reference_deviation(ref, 2000, p.sinks());
+  // The gas's potential has no correction term either (its force does).
+  const double gas_phi = testing::reference_deviation(ref, 0, p).potential;
+  INFO("sinks: force " << sinks.force << ", potential " << sinks.potential << "; gas potential " << gas_phi);
+  CHECK(sinks.force < 1e-12);
+  CHECK(sinks.potential < 1e-12);
+  CHECK(gas_phi < 1e-12);
 }
 
 // The multipole of node A acting on group B is not the mirror of B's on A (different expansions, and
@@ -480,5 +548,19 @@ TEST_CASE("tree gravity: individual time steps: active particles get the full ev
     CHECK(r.problems() == "");
     CHECK(g.solver().stats().field_points == r.active);
     CHECK(g.solver().stats().groups_walked <= g.solver().stats().groups);
+  }
+}
+
+// Individual time steps with only the sinks active, in both softening modes.
+TEST_CASE("tree gravity: individual time steps with only the sinks active", "[gravity_tree]") {
+  for (const ParamValue& soft : {ParamValue(0.01), ParamValue(std::string("adaptive"))}) {
+    State s;
+    testing::gas_with_sinks(s.particles, 3000, 31);
+    Particles& p = s.particles;
+    p.rho.assign(p.size(), 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i) p.rho[i] = p.m[i] * std::pow(1.2 / p.h[i], 3);
+    TreeGravity g = make_tree({{"softening", soft}});
+    g.setup(s);
+    CHECK(testing::sinks_only_active_mismatches(g, s) == 0);
   }
 }
