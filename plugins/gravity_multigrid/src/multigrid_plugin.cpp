@@ -174,6 +174,16 @@ void MultigridGravityModule::accelerations(State& s) {
   gy_.resize(n);
   gz_.resize(n);
   active_.gather(s);
+  if (p.sinks().size() == 0)
+    solve_all(s);
+  else
+    solve_with_sinks(s);
+  report(s);
+}
+
+void MultigridGravityModule::solve_all(State& s) {
+  Particles& p = s.particles;
+  const std::size_t n = massive_.n;
   const double *gx = gx_.data(), *gy = gy_.data(), *gz = gz_.data();
   if (active_.all()) {
     last_ = gravity_.compute(n, massive_.x, massive_.y, massive_.z, massive_.m, massive_.h, 1.0 /* G, code units */,
@@ -202,6 +212,67 @@ void MultigridGravityModule::accelerations(State& s) {
     dt_limit_ = gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx, gy, gz, nullptr, last_.H));
   else
     dt_limit_ = steps_.dt_limit(dt_accuracy_);
+}
+
+// The grid holds every massive particle but the sinks (massive order: the types before the sinks,
+// then those after them); the sinks are coupled to it and to each other directly.
+void MultigridGravityModule::solve_with_sinks(State& s) {
+  Particles& p = s.particles;
+  const std::size_t n = massive_.n;
+  const std::size_t k0 = gravity_active::massive_offsets(p)[static_cast<std::size_t>(ParticleType::Sink)];
+  const std::size_t ns = p.sinks().size(), k1 = k0 + ns, ng = n - ns;
+  for (auto* v : {&grid_x_, &grid_y_, &grid_z_, &grid_m_, &grid_h_, &grid_gx_, &grid_gy_, &grid_gz_, &grid_phi_})
+    v->resize(ng);
+  const std::uint8_t* mask = active_.mask();
+  if (mask) grid_active_.resize(ng);
+  for (std::size_t k = 0, i = 0; k < n; ++k) {
+    if (k == k0) k = k1;
+    if (k == n) break;
+    grid_x_[i] = massive_.x[k], grid_y_[i] = massive_.y[k], grid_z_[i] = massive_.z[k];
+    grid_m_[i] = massive_.m[k], grid_h_[i] = massive_.h[k];
+    if (mask) grid_active_[i] = mask[k];
+    ++i;
+  }
+  last_ = gravity_.compute(ng, grid_x_.data(), grid_y_.data(), grid_z_.data(), grid_m_.data(), grid_h_.data(),
+                           1.0 /* G, code units */, grid_gx_.data(), grid_gy_.data(), grid_gz_.data(), grid_phi_.data(),
+                           mask ? grid_active_.data() : nullptr);
+  // The sinks' softening lengths: their own h (h = 0: the cell width H of this solve).
+  sink_eps_.resize(ns);
+  const gravity_active::TypeSoftening lengths =
+      gravity_active::type_softening(massive_, k0, k1, last_.H, "multigrid", sink_eps_.data());
+  if (lengths.defaulted && !warned_defaulted_ && s.log) {
+    s.log->warn(gravity_active::defaulted_softening_message(massive_, k0, k1, "multigrid",
+                                                            "the fine cell width H of each solve"));
+    warned_defaulted_ = true;
+  }
+  for (auto* v : {&sink_gx_, &sink_gy_, &sink_gz_, &sink_phi_}) v->resize(ns);
+  const mg::PointMasses grid{grid_x_.data(), grid_y_.data(), grid_z_.data(), grid_m_.data(), ng};
+  const mg::PointMasses sinks{massive_.x + k0, massive_.y + k0, massive_.z + k0, massive_.m + k0, ns};
+  sink_coupling_.compute(grid, sinks, sink_eps_.data(), 1.0 /* G */, grid_gx_.data(), grid_gy_.data(),
+                         grid_gz_.data(), grid_phi_.data(), sink_gx_.data(), sink_gy_.data(), sink_gz_.data(),
+                         sink_phi_.data());
+  // Back in massive order; ε of the time step: H on the grid, the sink's own length for a sink.
+  phi_.resize(n);
+  eps_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool sink = k >= k0 && k < k1;
+    const std::size_t i = sink ? k - k0 : (k < k0 ? k : k - ns);
+    gx_[k] = sink ? sink_gx_[i] : grid_gx_[i];
+    gy_[k] = sink ? sink_gy_[i] : grid_gy_[i];
+    gz_[k] = sink ? sink_gz_[i] : grid_gz_[i];
+    phi_[k] = sink ? sink_phi_[i] : grid_phi_[i];
+    eps_[k] = sink ? sink_eps_[i] : last_.H;
+  }
+  active_.add_gravity(massive_, p, gx_.data(), gy_.data(), gz_.data(), phi_.data());
+  steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), eps_.data(), last_.H);
+  if (active_.all())
+    dt_limit_ = gravity_time_step(dt_accuracy_,
+                                  max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(), eps_.data(), 0));
+  else
+    dt_limit_ = steps_.dt_limit(dt_accuracy_);
+}
+
+void MultigridGravityModule::report(State& s) {
   s.set_metric(metrics_.dt, dt_limit_);
   ++solves_;
   sum_work_ += last_.work_fine_sweeps;

@@ -13,6 +13,8 @@
 
 #include "gravity_active.hpp"
 #include "multigrid_gravity.hpp"
+#include "sink_coupling.hpp"
+#include "type_softening.hpp"
 
 namespace cloudfall::plugins {
 
@@ -38,11 +40,23 @@ class MultigridGravityModule final : public Gravity {
 
  private:
   static mg::Settings settings_from(const Params& p);
+  // The solve: every massive particle on the grid (no sinks), or the others on the grid and the
+  // sinks coupled directly (sink_coupling.hpp). Leaves g in gx_, gy_, gz_ (massive order).
+  void solve_all(State& s);
+  void solve_with_sinks(State& s);
+  void report(State& s);
   mg::MultigridGravity gravity_;
   double dt_accuracy_;  // η of the time step (2 η H / |g_i|)^½; 0: no limit
   double dt_limit_ = std::numeric_limits<double>::infinity();  // that limit at the last solve
   std::vector<double> gx_, gy_, gz_;  // the last solve's accelerations (scratch, added to a)
-  std::vector<double> phi_;            // individual time steps: the potential (scratch)
+  std::vector<double> phi_;            // individual time steps, sinks: the potential (scratch)
+  // Sinks: the grid's particles (x, y, z, m, h), their g and phi, the sinks' lengths and g, phi,
+  // every particle's time-step length (H or the sink's) and the grid's active mask (scratch).
+  std::vector<double> grid_x_, grid_y_, grid_z_, grid_m_, grid_h_, grid_gx_, grid_gy_, grid_gz_, grid_phi_;
+  std::vector<double> sink_eps_, sink_gx_, sink_gy_, sink_gz_, sink_phi_, eps_;
+  std::vector<std::uint8_t> grid_active_;
+  mg::SinkCoupling sink_coupling_;
+  bool warned_defaulted_ = false;  // said once: sinks with h = 0 take H
   mg::SolveStats last_;
   long long solves_ = 0, unconverged_ = 0;
   double sum_work_ = 0, sum_time_ = 0, sum_cycles_ = 0;
