@@ -11,6 +11,7 @@ initial_conditions:
   radius: 1.0                       # code units (R)
   temperature: 70 K
   v_equator: 2.2 km/s
+  # background_density_ratio: 0.01  # a medium of rho0/100 at rest, 100 T, out to background_radius (2 R)
 eos:     {plugin: isothermal}
 hydro:   {plugin: sph}
 gravity: {plugin: direct, softening_mode: smoothing_length}

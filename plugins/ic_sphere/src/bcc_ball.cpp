@@ -63,6 +63,16 @@ BccBall bcc_ball_with_spacing(double spacing, double radius, const Vec3& offset)
   return ball;
 }
 
+BccBall bcc_shell(double spacing, double r_in, double r_out) {
+  BccBall shell;
+  shell.spacing = spacing;
+  for (const Vec3& p : unit_lattice_sorted(r_out / spacing * (1 + shell_tolerance), Vec3::Zero())) {
+    const Vec3 q = p * spacing;  // the cut on the final coordinates: none at or inside r_in
+    if (q.norm() > r_in) shell.points.push_back(q);
+  }
+  return shell;
+}
+
 void perturb_m2(std::vector<Vec3>& points, double amplitude) {
   if (amplitude == 0.0) return;
   const double A = amplitude;

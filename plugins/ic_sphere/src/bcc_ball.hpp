@@ -25,6 +25,11 @@ BccBall bcc_ball_with_count(std::size_t target, double radius, const Vec3& offse
 // Given the spacing: every lattice point within `radius` (a shell within 1e-12 of the surface is kept).
 BccBall bcc_ball_with_spacing(double spacing, double radius, const Vec3& offset);
 
+// The low-density background around the cloud: the points of a bcc lattice of the given spacing
+// with a lattice point at the origin (offset 0, so the shell is centrosymmetric and its centre of
+// mass is the origin) at r_in < r <= r_out.
+BccBall bcc_shell(double spacing, double r_in, double r_out);
+
 // Stretch a uniform ball of radius R radially about the origin to rho ~ 1/r: a point at r_u goes to
 // r = R (r_u/R)^(3/2). The map is monotone in radius, so the mass inside r is the uniform ball's mass inside
 // r_u = R (r/R)^(2/3), M (r_u/R)^3 = M (r/R)^2: the profile of rho = M/(2 pi R^2 r). The directions, hence the

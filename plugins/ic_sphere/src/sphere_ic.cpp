@@ -1,5 +1,6 @@
 #include "sphere_ic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -35,6 +36,18 @@ ParamSpec SphereIC::describe() {
       .unit("code")
       .min(0.0);
   s.exclusive({"internal_energy", "temperature"});
+  s.optional<double>("background_density_ratio", 0.0,
+                     "density of a low-density background around the cloud over the cloud's rho0 (its density at R): "
+                     "particles of the cloud's mass on a coarser bcc lattice out to background_radius, at rest, at "
+                     "temperature (or internal_energy) over this ratio, in pressure balance (Bate & Burkert 1997: "
+                     "0.01); 0: no background")
+      .min(0.0)
+      .max(1.0);
+  s.optional<double>("background_radius", 2.0,
+                     "outer radius of the background in units of the cloud's radius R (with background_density_ratio)")
+      .min_exclusive(1.0)
+      .max(100.0);
+  s.only_with("background_radius", "background_density_ratio");
   return s;
 }
 
@@ -53,14 +66,27 @@ SphereIC::SphereIC(const Params& p, const RunContext&)
     if (!(offset_[d] >= 0.0 && offset_[d] < 1.0)) p.error("lattice_offset", "each component must be in [0, 1)");
   if (p.has("spacing") && p.get<double>("spacing") > radius_)
     p.error("spacing", "is larger than the radius: the ball would hold at most a few particles");
+  if (p.given("background_radius") && !(p.get<double>("background_density_ratio") > 0))
+    p.error("background_radius", "needs background_density_ratio > 0 (0 means no background)");
+}
+
+// rho0 of the background's ratio: the cloud's density at its surface, M/(4 pi R^3/3) uniform (its
+// mean density with an m = 2 perturbation), M/(2 pi R^3) for rho ~ 1/r.
+double SphereIC::surface_density() const {
+  return mass_ / ((inverse_r_ ? 2.0 : 4.0 / 3.0) * constants::pi * radius_ * radius_ * radius_);
 }
 
 // With a spacing a, the bcc lattice has 2 points per cube a^3 in the ball's volume; else the count
 // nearest the one requested (bcc_ball_with_count): either within a few per cent.
+// The background: ratio × rho0 × its volume over the particle mass M/N.
 std::size_t SphereIC::particle_count() const {
-  if (!params_.has("spacing")) return static_cast<std::size_t>(params_.get<long long>("particles"));
-  const double a = params_.get<double>("spacing");
-  return saturated_count(2.0 * 4.0 / 3.0 * constants::pi * std::pow(radius_ / a, 3));
+  double n = static_cast<double>(params_.get<long long>("particles"));
+  if (params_.has("spacing"))
+    n = 2.0 * 4.0 / 3.0 * constants::pi * std::pow(radius_ / params_.get<double>("spacing"), 3);
+  const double ratio = params_.get<double>("background_density_ratio");
+  const double outer = params_.get<double>("background_radius");
+  const double volume = 4.0 / 3.0 * constants::pi * std::pow(radius_, 3) * (outer * outer * outer - 1.0);
+  return saturated_count(n + ratio * surface_density() * volume / (mass_ / n));
 }
 
 void SphereIC::generate(ParticleBuilder& builder, const State& state) {
@@ -79,8 +105,26 @@ void SphereIC::generate(ParticleBuilder& builder, const State& state) {
   const bool by_energy = params_.has("internal_energy");
   const double T = by_energy ? std::numeric_limits<double>::quiet_NaN() : temperature_;
   const double u = by_energy ? params_.get<double>("internal_energy") : std::numeric_limits<double>::quiet_NaN();
-  builder.reserve(builder.count() + ball.points.size());
+  const double ratio = params_.get<double>("background_density_ratio");
+  sphere_ic::BccBall background;
+  if (ratio > 0) {
+    // 2 points of mass m per cube a^3: a = (2 m / rho_bg)^(1/3). Cut outside the cloud's farthest
+    // particle (after its centre-of-mass shift), so that nothing overlaps it.
+    const double a_bg = std::cbrt(2.0 * m / (ratio * surface_density()));
+    double r_cloud = radius_;
+    for (const Vec3& r : ball.points) r_cloud = std::max(r_cloud, r.norm());
+    const double outer = params_.get<double>("background_radius") * radius_;
+    background = sphere_ic::bcc_shell(a_bg, r_cloud, outer);
+    if (background.points.empty())
+      params_.error("background_radius", "no background particle (lattice spacing " + std::to_string(a_bg) +
+                                             ") lies between the cloud and this radius: raise it or "
+                                             "background_density_ratio");
+  }
+  builder.reserve(builder.count() + ball.points.size() + background.points.size());
   for (const Vec3& r : ball.points) builder.add(r, ic::solid_body_velocity(r, omega), m, T, u);
+  // The background at rest, at rho0/rho_bg times the cloud's T (or u): P = rho k T / mu (or
+  // (gamma - 1) rho u) is the cloud's at its surface.
+  for (const Vec3& r : background.points) builder.add(r, Vec3::Zero(), m, T / ratio, u / ratio);
   if (state.log) {
     std::ostringstream msg;
     msg << "sphere: bcc lattice of spacing " << ball.spacing << " (code length) cut at radius " << radius_
@@ -89,6 +133,9 @@ void SphereIC::generate(ParticleBuilder& builder, const State& state) {
         << ": " << ball.points.size() << " particles";
     if (!params_.has("spacing")) msg << " (requested " << requested << ")";
     msg << ", particle mass " << m << ", omega " << omega;
+    if (ratio > 0)
+      msg << "; background of density ratio " << ratio << " out to " << params_.get<double>("background_radius")
+          << " R: " << background.points.size() << " particles, lattice spacing " << background.spacing;
     state.log->info(msg.str());
   }
 }

@@ -15,6 +15,7 @@ class SphereIC final : public InitialConditions {
   std::size_t particle_count() const override;
 
  private:
+  double surface_density() const;  // rho0 of the background's ratio: the cloud's density at R
   Params params_;
   double radius_, mass_, temperature_;
   Vec3 offset_;

@@ -244,3 +244,129 @@ TEST_CASE("sphere: m2_amplitude gives rho0 [1 + A cos 2 phi] (the Boss-Bodenheim
     CHECK(p.z[i] == Approx(q.z[i]).margin(1e-12));
   }
 }
+
+namespace {
+
+// The particles of g at r <= R (the cloud) and beyond (the background), and the background's mass
+// in the shell r0 < r <= r1.
+struct Split {
+  std::size_t cloud = 0, background = 0;
+  double r_cloud_max = 0, r_background_min = 1e300, r_background_max = 0;
+};
+
+Split split(const Particles& p, std::size_t n_cloud) {
+  Split s;
+  s.cloud = n_cloud;
+  s.background = p.size() - n_cloud;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = radius_of(p, i);
+    if (i < n_cloud) {
+      s.r_cloud_max = std::max(s.r_cloud_max, r);
+    } else {
+      s.r_background_min = std::min(s.r_background_min, r);
+      s.r_background_max = std::max(s.r_background_max, r);
+    }
+  }
+  return s;
+}
+
+double mass_between(const Particles& p, std::size_t first, double r0, double r1) {
+  double m = 0;
+  for (std::size_t i = first; i < p.size(); ++i) {
+    const double r = radius_of(p, i);
+    if (r > r0 && r <= r1) m += p.m[i];
+  }
+  return m;
+}
+
+}  // namespace
+
+// The background is a bcc lattice like the cloud's, so its counts carry the same lattice surface
+// term: a shell r0 < r <= r1 of a lattice of spacing a_bg holds its volume's worth of points to
+// within 3 (r0^2 + r1^2) (a_bg/4) / (r1^3 - r0^3) of that count (relative; the bound the uniform
+// test uses, at both surfaces), plus a shell of 48 points.
+TEST_CASE("sphere: a low-density background: mass, density ratio, no overlap, pressure balance, at rest",
+          "[ic_sphere]") {
+  for (const auto& [ratio, outer] : {std::pair{0.01, 2.0}, std::pair{0.1, 1.5}}) {
+    Generated cloud, g;
+    generate(cloud, {{"particles", 20000LL}, {"omega", 0.5}, {"temperature", 70.0}});
+    generate(g, {{"particles", 20000LL}, {"omega", 0.5}, {"temperature", 70.0},
+                 {"background_density_ratio", ratio}, {"background_radius", outer}});
+    const Particles& p = g.state.particles;
+    const Particles& c = cloud.state.particles;
+    const std::size_t n = c.size();
+    INFO("ratio " << ratio << ", outer radius " << outer << " R: " << p.size() - n << " background particles");
+    // The cloud is made as without a background, bit for bit, and the background lies outside it.
+    REQUIRE(p.size() > n);
+    CHECK(std::equal(c.x.begin(), c.x.end(), p.x.begin()));
+    CHECK(std::equal(c.vy.begin(), c.vy.end(), p.vy.begin()));
+    const Split s = split(p, n);
+    CHECK(s.r_cloud_max <= 1.0);
+    CHECK(s.r_background_min > s.r_cloud_max);
+    CHECK(s.r_background_max <= outer);
+    // Equal masses; the background's mass is ratio x rho0 x its volume to the lattice's surface term.
+    CHECK(std::equal(p.m.begin() + 1, p.m.end(), p.m.begin()));
+    const double rho0 = 1.0 / (4.0 / 3.0 * constants::pi);
+    const double a_bg = std::cbrt(2.0 * p.m[0] / (ratio * rho0));
+    auto expected = [&](double r0, double r1) { return ratio * rho0 * 4.0 / 3.0 * constants::pi * (r1 * r1 * r1 - r0 * r0 * r0); };
+    auto bound = [&](double r0, double r1) {
+      return 3.0 * (r0 * r0 + r1 * r1) * (a_bg / 4.0) / (r1 * r1 * r1 - r0 * r0 * r0) + 48.0 * p.m[0] / expected(r0, r1);
+    };
+    const double m_bg = mass_between(p, n, 1.0, outer);
+    INFO("background mass " << m_bg << " against " << expected(1.0, outer) << " (relative bound " << bound(1.0, outer) << ")");
+    CHECK(std::abs(m_bg / expected(1.0, outer) - 1.0) < bound(1.0, outer));
+    // The density ratio measured in the background's middle third, away from both of its surfaces.
+    const double r0 = 1.0 + (outer - 1.0) / 3.0, r1 = 1.0 + 2.0 * (outer - 1.0) / 3.0;
+    const double measured = mass_between(p, n, r0, r1) / (4.0 / 3.0 * constants::pi * (r1 * r1 * r1 - r0 * r0 * r0)) / rho0;
+    INFO("density ratio measured in " << r0 << " < r <= " << r1 << ": " << measured);
+    CHECK(std::abs(measured / ratio - 1.0) < bound(r0, r1));
+    // Pressure balance (T = T_cloud / ratio), at rest; the whole set's centre of mass at the origin.
+    Vec3 com = Vec3::Zero();
+    for (std::size_t i = 0; i < p.size(); ++i) com += p.m[i] * Vec3(p.x[i], p.y[i], p.z[i]);
+    CHECK(com.norm() < 1e-14);
+    for (std::size_t i = n; i < p.size(); ++i) {
+      CHECK(p.T[i] == Approx(70.0 / ratio).epsilon(1e-15));
+      CHECK(p.vx[i] == 0.0);
+      CHECK(p.vy[i] == 0.0);
+    }
+    // The memory estimate counts the background.
+    SphereIC ic(testing::resolve_params(SphereIC::describe(), {{"particles", 20000LL}, {"background_density_ratio", ratio},
+                                                                 {"background_radius", outer}}),
+                RunContext{});
+    CHECK(static_cast<double>(ic.particle_count()) == Approx(static_cast<double>(p.size())).epsilon(0.05));
+    CHECK(g.log.lines.back().find("background of density ratio") != std::string::npos);
+  }
+}
+
+TEST_CASE("sphere: the background with internal_energy, with rho ~ 1/r, and its errors", "[ic_sphere]") {
+  Generated g;
+  generate(g, {{"particles", 4000LL}, {"internal_energy", 0.05}, {"background_density_ratio", 0.05}});
+  const Particles& p = g.state.particles;
+  Generated cloud;
+  generate(cloud, {{"particles", 4000LL}, {"internal_energy", 0.05}});
+  const std::size_t n = cloud.state.particles.size();
+  REQUIRE(p.size() > n);
+  CHECK(p.u[n] == Approx(0.05 / 0.05).epsilon(1e-15));  // u_bg = u / ratio: (gamma - 1) rho u balanced
+  CHECK(std::isnan(p.T[n]));
+  // rho ~ 1/r: rho0 is the density at R, M / (2 pi R^3), 2/3 of the mean; the background's spacing follows.
+  Generated e;
+  generate(e, {{"particles", 4000LL}, {"profile", std::string("inverse_r")}, {"background_density_ratio", 0.05}});
+  const std::size_t ne = e.state.particles.size() - n;
+  const std::size_t nu = p.size() - n;
+  INFO("background particles: inverse_r " << ne << ", uniform " << nu);
+  CHECK(static_cast<double>(ne) == Approx(2.0 / 3.0 * static_cast<double>(nu)).epsilon(0.15));
+  Generated bad;
+  CHECK_THROWS_AS(generate(bad, {{"background_radius", 1.5}}), ConfigError);  // without a ratio
+  CHECK_THROWS_AS(generate(bad, {{"background_density_ratio", 0.0}, {"background_radius", 1.5}}), ConfigError);
+  // The ranges the core validates the run file against: 0 <= ratio <= 1, 1 < radius <= 100.
+  const ParamSpec spec = SphereIC::describe();
+  const ParamDef* ratio = spec.find("background_density_ratio");
+  const ParamDef* radius = spec.find("background_radius");
+  REQUIRE((ratio && radius));
+  CHECK((ratio->min == 0.0 && ratio->max == 1.0 && !ratio->min_exclusive));
+  CHECK((radius->min == 1.0 && radius->min_exclusive && radius->max == 100.0));
+  // A shell too thin for the background's lattice: a located error, not an empty background.
+  CHECK_THROWS_WITH(generate(bad, {{"particles", 500LL}, {"background_density_ratio", 0.001},
+                                   {"background_radius", 1.05}}),
+                    Catch::Contains("no background particle"));
+}
