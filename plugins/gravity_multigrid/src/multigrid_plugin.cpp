@@ -3,6 +3,7 @@
 #include <cloudfall/errors.hpp>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -233,9 +234,14 @@ void MultigridGravityModule::solve_with_sinks(State& s) {
     if (mask) grid_active_[i] = mask[k];
     ++i;
   }
-  last_ = gravity_.compute(ng, grid_x_.data(), grid_y_.data(), grid_z_.data(), grid_m_.data(), grid_h_.data(),
-                           1.0 /* G, code units */, grid_gx_.data(), grid_gy_.data(), grid_gz_.data(), grid_phi_.data(),
-                           mask ? grid_active_.data() : nullptr);
+  if (ng > 0) {
+    last_ = gravity_.compute(ng, grid_x_.data(), grid_y_.data(), grid_z_.data(), grid_m_.data(), grid_h_.data(),
+                             1.0 /* G, code units */, grid_gx_.data(), grid_gy_.data(), grid_gz_.data(),
+                             grid_phi_.data(), mask ? grid_active_.data() : nullptr);
+  } else {  // sinks alone: no grid, nothing to converge
+    last_ = mg::SolveStats{};
+    last_.converged = true;
+  }
   // The sinks' softening lengths: their own h (h = 0: the cell width H of this solve).
   sink_eps_.resize(ns);
   const gravity_active::TypeSoftening lengths =
@@ -248,9 +254,14 @@ void MultigridGravityModule::solve_with_sinks(State& s) {
   for (auto* v : {&sink_gx_, &sink_gy_, &sink_gz_, &sink_phi_}) v->resize(ns);
   const mg::PointMasses grid{grid_x_.data(), grid_y_.data(), grid_z_.data(), grid_m_.data(), ng};
   const mg::PointMasses sinks{massive_.x + k0, massive_.y + k0, massive_.z + k0, massive_.m + k0, ns};
+  const auto t0 = std::chrono::steady_clock::now();
   sink_coupling_.compute(grid, sinks, sink_eps_.data(), 1.0 /* G */, grid_gx_.data(), grid_gy_.data(),
                          grid_gz_.data(), grid_phi_.data(), sink_gx_.data(), sink_gy_.data(), sink_gz_.data(),
                          sink_phi_.data());
+  // Its time counts with the direct sums (t_direct, like the outliers') and in gravity.seconds.
+  const double t_sinks = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  last_.t_direct += t_sinks;
+  last_.t_total += t_sinks;
   // Back in massive order; ε of the time step: H on the grid, the sink's own length for a sink.
   phi_.resize(n);
   eps_.resize(n);

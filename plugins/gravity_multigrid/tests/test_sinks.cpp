@@ -137,6 +137,26 @@ TEST_CASE("multigrid: sinks: their own lengths set their time step, h = 0 takes 
   CHECK_THROWS_WITH(g.accelerations(s), Catch::Contains("softening length must be finite and >= 0"));
 }
 
+// Sinks alone (no gas): no grid, the sinks' own pairs only, and no convergence warning.
+TEST_CASE("multigrid: sinks alone are summed directly", "[plugin][sinks]") {
+  State s;
+  testing::gas_with_sinks(s.particles, 1, 29);
+  s.particles.resize(0);
+  testing::CapturingLog log;
+  s.log = &log;
+  MultigridGravityModule g = make();
+  g.setup(s);
+  g.accelerations(s);
+  const auto eps_of = [&](ParticleType, std::size_t i) { return s.particles.sinks().h[i]; };
+  const auto d = testing::reference_deviation(
+      testing::reference_sum(testing::reference_points(s.particles, eps_of), sink_rule), 0, s.particles.sinks());
+  CHECK(d.force < 1e-12);
+  CHECK(d.potential < 1e-12);
+  CHECK(s.metric("gravity.converged") == 1.0);
+  CHECK(log.lines.empty());
+  CHECK(std::isfinite(g.dt_limit(s)));
+}
+
 // Individual time steps with only the sinks active: the grid solve is the same, the sinks' direct
 // sums are the full evaluation's, bit for bit; the gas keeps what it had.
 TEST_CASE("multigrid: sinks: individual time steps with only the sinks active", "[plugin][sinks]") {

@@ -36,11 +36,11 @@ ParamSpec SphereIC::describe() {
       .unit("code")
       .min(0.0);
   s.exclusive({"internal_energy", "temperature"});
-  s.optional<double>("background_density_ratio", 0.0,
-                     "density of a low-density background around the cloud over the cloud's rho0 (its density at R): "
-                     "particles of the cloud's mass on a coarser bcc lattice out to background_radius, at rest, at "
-                     "temperature (or internal_energy) over this ratio, in pressure balance (Bate & Burkert 1997: "
-                     "0.01); 0: no background")
+  s.optional_unset<double>("background_density_ratio",
+                           "density of a low-density background around the cloud over the cloud's rho0 (its density at "
+                           "R): particles of the cloud's mass on a coarser bcc lattice out to background_radius, at rest, "
+                           "at temperature (or internal_energy) over this ratio, in pressure balance (Bate & Burkert "
+                           "1997: 0.01); unset or 0: no background")
       .min(0.0)
       .max(1.0);
   s.optional<double>("background_radius", 2.0,
@@ -66,8 +66,10 @@ SphereIC::SphereIC(const Params& p, const RunContext&)
     if (!(offset_[d] >= 0.0 && offset_[d] < 1.0)) p.error("lattice_offset", "each component must be in [0, 1)");
   if (p.has("spacing") && p.get<double>("spacing") > radius_)
     p.error("spacing", "is larger than the radius: the ball would hold at most a few particles");
-  if (p.given("background_radius") && !(p.get<double>("background_density_ratio") > 0))
-    p.error("background_radius", "needs background_density_ratio > 0 (0 means no background)");
+}
+
+double SphereIC::background_ratio() const {
+  return params_.has("background_density_ratio") ? params_.get<double>("background_density_ratio") : 0.0;
 }
 
 // rho0 of the background's ratio: the cloud's density at its surface, M/(4 pi R^3/3) uniform (its
@@ -83,7 +85,7 @@ std::size_t SphereIC::particle_count() const {
   double n = static_cast<double>(params_.get<long long>("particles"));
   if (params_.has("spacing"))
     n = 2.0 * 4.0 / 3.0 * constants::pi * std::pow(radius_ / params_.get<double>("spacing"), 3);
-  const double ratio = params_.get<double>("background_density_ratio");
+  const double ratio = background_ratio();
   const double outer = params_.get<double>("background_radius");
   const double volume = 4.0 / 3.0 * constants::pi * std::pow(radius_, 3) * (outer * outer * outer - 1.0);
   return saturated_count(n + ratio * surface_density() * volume / (mass_ / n));
@@ -105,7 +107,7 @@ void SphereIC::generate(ParticleBuilder& builder, const State& state) {
   const bool by_energy = params_.has("internal_energy");
   const double T = by_energy ? std::numeric_limits<double>::quiet_NaN() : temperature_;
   const double u = by_energy ? params_.get<double>("internal_energy") : std::numeric_limits<double>::quiet_NaN();
-  const double ratio = params_.get<double>("background_density_ratio");
+  const double ratio = background_ratio();
   sphere_ic::BccBall background;
   if (ratio > 0) {
     // 2 points of mass m per cube a^3: a = (2 m / rho_bg)^(1/3). Cut outside the cloud's farthest

@@ -16,6 +16,7 @@ class SphereIC final : public InitialConditions {
 
  private:
   double surface_density() const;  // rho0 of the background's ratio: the cloud's density at R
+  double background_ratio() const;  // rho_bg / rho0; 0: no background
   Params params_;
   double radius_, mass_, temperature_;
   Vec3 offset_;

@@ -357,13 +357,19 @@ TEST_CASE("sphere: the background with internal_energy, with rho ~ 1/r, and its 
   CHECK(static_cast<double>(ne) == Approx(2.0 / 3.0 * static_cast<double>(nu)).epsilon(0.15));
   Generated bad;
   CHECK_THROWS_AS(generate(bad, {{"background_radius", 1.5}}), ConfigError);  // without a ratio
-  CHECK_THROWS_AS(generate(bad, {{"background_density_ratio", 0.0}, {"background_radius", 1.5}}), ConfigError);
-  // The ranges the core validates the run file against: 0 <= ratio <= 1, 1 < radius <= 100.
+  // A ratio of 0 with a radius is no background.
+  Generated none;
+  generate(none, {{"particles", 500LL}, {"background_density_ratio", 0.0}, {"background_radius", 2.0}});
+  Generated plain;
+  generate(plain, {{"particles", 500LL}});
+  CHECK(none.state.particles.size() == plain.state.particles.size());
+  // The ranges the core validates the run file against: 0 <= ratio <= 1, 1 < radius <= 100; no
+  // ratio by default (the resolved configuration then leaves both keys out).
   const ParamSpec spec = SphereIC::describe();
   const ParamDef* ratio = spec.find("background_density_ratio");
   const ParamDef* radius = spec.find("background_radius");
   REQUIRE((ratio && radius));
-  CHECK((ratio->min == 0.0 && ratio->max == 1.0 && !ratio->min_exclusive));
+  CHECK((ratio->min == 0.0 && ratio->max == 1.0 && !ratio->min_exclusive && !ratio->default_value));
   CHECK((radius->min == 1.0 && radius->min_exclusive && radius->max == 100.0));
   // A shell too thin for the background's lattice: a located error, not an empty background.
   CHECK_THROWS_WITH(generate(bad, {{"particles", 500LL}, {"background_density_ratio", 0.001},
