@@ -103,6 +103,9 @@ def main():
             if "individual" in CONFIGS[name]:  # the bin occupancy of every cycle as well
                 diff = rt.compare_stats(os.path.join(ref, "timebins.csv"), os.path.join(cut, "timebins.csv"))
                 fail.check(diff == "", "%s: timebins.csv differs: %s" % (tag, diff))
+            if "sinks:" in CONFIGS[name]:  # every sink's row as well
+                diff = rt.compare_stats(os.path.join(ref, "sinks.csv"), os.path.join(cut, "sinks.csv"))
+                fail.check(diff == "", "%s: sinks.csv differs: %s" % (tag, diff))
             d = rt.compare_snapshots(ref, cut)
             fail.check(d == "", "%s: snapshots differ: %s" % (tag, d))
             with open(os.path.join(cut, "run.log")) as f:
