@@ -38,5 +38,5 @@ target_include_directories(test_validation_timesteps PRIVATE ${PROJECT_SOURCE_DI
 # Boss-Bodenheimer binary (~5 min, label long).
 cloudfall_add_test(test_validation_sinks SOURCES test_sinks.cpp validation_support.cpp LABELS validation)
 target_include_directories(test_validation_sinks PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
-cloudfall_add_test(test_validation_boss_bodenheimer SOURCES test_boss_bodenheimer.cpp validation_support.cpp LABELS "validation;long")
+cloudfall_add_test(test_validation_boss_bodenheimer SOURCES test_boss_bodenheimer.cpp validation_support.cpp LABELS long)
 target_include_directories(test_validation_boss_bodenheimer PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
