@@ -3,6 +3,7 @@
 
     /usr/bin/python3 share/scripts/cf_sinks.py out/run -o sinks.png        # or out/run/sinks.csv
     /usr/bin/python3 share/scripts/cf_sinks.py out/run --column AccretionRate --log
+    /usr/bin/python3 share/scripts/cf_sinks.py out/run --mass-function -o imf.png   # dN/dlog M at the end
 
     import cf_sinks
     run = cf_sinks.load("out/run")          # {id: {"time": array, "mass": array, ...}}, code units
@@ -46,6 +47,34 @@ class SinkRun:
     def final_masses(self):
         """(id, last time, last mass) of each sink, in id order."""
         return [(i, float(s["time"][-1]), float(s["mass"][-1])) for i, s in sorted(self.sinks.items())]
+
+
+def masses_at_end(run):
+    """Masses (code units) of the sinks that exist at the last row (merged-away sinks left out)."""
+    if not run.sinks:
+        return np.zeros(0)
+    t_end = max(float(s["time"][-1]) for s in run.sinks.values())
+    return np.array([float(s["mass"][-1]) for _, s in sorted(run.sinks.items()) if float(s["time"][-1]) == t_end])
+
+
+def plot_mass_function(run, out, bins_per_decade=4, title=None):
+    """dN/dlog10 M of the sinks at the last row, in Msun, on log bins of 1/bins_per_decade dex."""
+    m = masses_at_end(run) * run.units["mass_g"] / MSUN_G
+    fig, ax = plt.subplots(figsize=(7, 5))
+    if len(m):
+        lo, hi = np.floor(np.log10(m.min()) * bins_per_decade), np.ceil(np.log10(m.max()) * bins_per_decade + 1e-9)
+        edges = np.arange(lo, hi + 1) / bins_per_decade
+        n, _ = np.histogram(np.log10(m), bins=edges)
+        ax.stairs(n * bins_per_decade, 10.0 ** edges)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+    else:
+        ax.text(0.5, 0.5, "no sinks", transform=ax.transAxes, ha="center")
+    ax.set_xlabel("sink mass [Msun]")
+    ax.set_ylabel("dN / dlog10 M")
+    fig.suptitle(title or f"{os.path.basename(os.path.dirname(os.path.abspath(run.path)))}: {len(m)} sinks, "
+                 f"{m.sum():.4g} Msun")
+    return cf_stats.save_figure(fig, out)
 
 
 def load(path):
@@ -96,11 +125,17 @@ def main(argv=None):
     p.add_argument("-o", "--output", help="PNG file (default: sinks.png beside sinks.csv)")
     p.add_argument("--column", default="mass", help="the column to plot against time (default: mass, in Msun)")
     p.add_argument("--log", action="store_true", help="logarithmic y axis")
+    p.add_argument("--mass-function", action="store_true",
+                   help="plot dN/dlog10 M of the sinks at the last row instead (the sink mass function)")
     a = p.parse_args(argv)
     try:
         run = load(a.sinks)
-        out = a.output or os.path.join(os.path.dirname(os.path.abspath(run.path)), "sinks.png")
-        plot(run, out, a.column, a.log)
+        out = a.output or os.path.join(os.path.dirname(os.path.abspath(run.path)),
+                                       "sink_masses.png" if a.mass_function else "sinks.png")
+        if a.mass_function:
+            plot_mass_function(run, out)
+        else:
+            plot(run, out, a.column, a.log)
     except SinksError as e:
         return cf_stats.error_exit("cf_sinks", e)
     msun = run.units["mass_g"] / MSUN_G

@@ -566,6 +566,11 @@ class TestSinks(Base):
         self.assertIn("sink 100: mass 0.03 code = 300 Msun at t = 2", so)
         code, so, err = run("cf_sinks.py", os.path.join(d, "sinks.csv"), "--column", "AccretedMass", "-o", out)
         self.assertEqual(code, 0, err)
+        # The mass function: the sinks of the last row, 0.03 and 0.03 code = 300 Msun each.
+        np.testing.assert_allclose(cf_sinks.masses_at_end(r), [0.03, 0.03])
+        code, so, err = run("cf_sinks.py", d, "--mass-function", "-o", out)
+        self.assertEqual(code, 0, err)
+        self.assertPNG(out)
         code, so, err = run("cf_sinks.py", d, "--column", "Luminosity", "-o", out)
         self.assertNotEqual(code, 0)
         self.assertIn("no column 'Luminosity'", err)
