@@ -35,7 +35,7 @@ cloudfall_add_test(test_validation_timesteps SOURCES test_individual_steps.cpp v
 target_include_directories(test_validation_timesteps PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 
 # Sink particles (issue 13): conservation through creation and accretion (~20 s), and the
-# Boss-Bodenheimer binary (~5 min, label long).
+# Boss-Bodenheimer binary (about a minute on idle cores, label long).
 cloudfall_add_test(test_validation_sinks SOURCES test_sinks.cpp validation_support.cpp LABELS validation)
 target_include_directories(test_validation_sinks PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 cloudfall_add_test(test_validation_boss_bodenheimer SOURCES test_boss_bodenheimer.cpp validation_support.cpp LABELS long)

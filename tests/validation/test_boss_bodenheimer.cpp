@@ -14,7 +14,7 @@ using namespace validation;
 
 
 // configs/examples/boss_bodenheimer.yaml (10,000 particles, adaptive h, tree gravity, individual
-// steps): about 5 minutes on two cores, so labelled long.
+// steps): about a minute on two idle cores (several beside other work), so labelled long.
 TEST_CASE("sinks: the Boss-Bodenheimer cloud fragments into a binary", "[validation][sinks]") {
   const std::string dir = run_config("configs/examples/boss_bodenheimer.yaml", "boss_bodenheimer");
   const auto st = read_stats(dir);
