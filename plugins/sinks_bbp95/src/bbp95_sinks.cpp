@@ -17,8 +17,6 @@ namespace cloudfall::plugins {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kYear = 3.15576e7;  // s
-constexpr double kSolarMass = 1.989e33;  // g
 
 std::string num(double v) {
   char b[32];
@@ -97,7 +95,7 @@ void Bbp95Sinks::declare_fields(Particles& p) {
   ParticleSet& q = p.sinks();
   f_radius_ = q.declare({"AccretionRadius", 1, "code_length", "radius inside which the sink accretes bound gas"});
   f_formed_ = q.declare({"FormationTime", 1, "code_time", "time at which the sink was created"});
-  f_spin_ = q.declare({"Spin", 3, "code_mass*code_length*code_velocity",
+  f_spin_ = q.declare({kSpinField, 3, "code_mass*code_length*code_velocity",
                        "angular momentum of the sink about its own centre (the accreted gas's, at accretion)"});
   f_accreted_ = q.declare({"AccretedMass", 1, "code_mass", "gas mass taken in, at creation and since"});
   f_rate_ = q.declare({"AccretionRate", 1, "code_mass/code_time",
@@ -269,8 +267,8 @@ void Bbp95Sinks::create(State& s, std::vector<std::uint8_t>& gone, SinkUpdate& o
     ++formed_;
     if (s.log)
       s.log->info("sinks: sink " + std::to_string(q.id[k]) + " formed at t = " + num(s.time()) + " (" +
-                  num(s.time() * units_.time_s / kYear / 1e3) + " kyr) from " + std::to_string(members.size()) +
-                  " gas particles: " + num(b.m * units_.mass_g / kSolarMass) + " Msun at (" + num(b.x[0]) + ", " +
+                  num(s.time() * units_.time_s / constants::year / 1e3) + " kyr) from " + std::to_string(members.size()) +
+                  " gas particles: " + num(b.m * units_.mass_g / constants::M_sun) + " Msun at (" + num(b.x[0]) + ", " +
                   num(b.x[1]) + ", " + num(b.x[2]) + "); thermal/|grav| = " + num(e.alpha()) +
                   ", rotational/|grav| = " + num(e.beta()));
   }
@@ -339,7 +337,7 @@ void Bbp95Sinks::finish(State& s) {
   const ParticleSet& q = s.particles.sinks();
   double mass = 0;
   for (double m : q.m) mass += m;
-  std::string msg = "sinks: " + std::to_string(q.size()) + " sinks, " + num(mass * units_.mass_g / kSolarMass) +
+  std::string msg = "sinks: " + std::to_string(q.size()) + " sinks, " + num(mass * units_.mass_g / constants::M_sun) +
                     " Msun; " + std::to_string(formed_) + " formed, " + std::to_string(merged_) + " merged, " +
                     std::to_string(accreted_) + " gas particles taken in";
   long long rejected = 0;

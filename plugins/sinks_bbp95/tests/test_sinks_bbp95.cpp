@@ -169,7 +169,7 @@ Totals totals(const Particles& p, const std::vector<std::uint8_t>& removed) {
     add(t, b);
   }
   const ParticleSet& q = p.sinks();
-  const double* spin = q.field("Spin");
+  const double* spin = q.field(kSpinField);
   for (std::size_t k = 0; k < q.size(); ++k) {
     Body b;
     b.m = q.m[k], b.x = {q.x[k], q.y[k], q.z[k]}, b.v = {q.vx[k], q.vy[k], q.vz[k]};
@@ -209,7 +209,7 @@ TEST_CASE("sinks: the module forms one sink from the clump and conserves mass, m
   CHECK(q.h[0] == Approx(0.02));  // softening defaults to the accretion radius
   CHECK(q.field("AccretionRadius")[0] == Approx(0.02));
   CHECK(q.field("AccretedMass")[0] == Approx(0.01));
-  CHECK(q.field("Spin")[2] > 0);
+  CHECK(q.field(kSpinField)[2] > 0);
   CHECK(s.metric("sinks.count") == 1.0);
   CHECK(s.metric("sinks.mass") == Approx(0.01));
 }
