@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(cloudfall VERSION 0.5.0 DESCRIPTION "SPH simulation host for star-formation hydrodynamics" LANGUAGES C CXX)
+project(cloudfall VERSION 0.6.0 DESCRIPTION "SPH simulation host for star-formation hydrodynamics" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

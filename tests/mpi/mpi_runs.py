@@ -1,6 +1,8 @@
 """Runs under mpirun (issue 14, docs/mpi.md): an N-body run on 1, 2 and 3 ranks gives the same particles
 bit for bit, the paper's 4k cooling disk (SPH, multigrid, molecular EOS, H2 + CO cooling, the
-diagnostics) the same to round-off, with the same IDs, unique, in every snapshot; a rank that fails stops every rank with its message; a run
+diagnostics) the same to round-off, and so do the Evrard collapse and two runs with sinks (a
+collapse with direct gravity, the Boss-Bodenheimer cloud with the tree), with the same IDs, unique,
+in every snapshot; a rank that fails stops every rank with its message; a run
 with a module that is not distributed, or individual steps, is refused on several ranks with a message
 and no output; a checkpoint of 2 ranks resumes on 3 and on 1 bit-identically to the run left alone, and
 so does a 2-rank run stopped by SIGTERM.
@@ -65,7 +67,33 @@ CASES = [("tests/freefall_mpi.yaml", [], 0.0),
          # Adaptive h and adaptive softening: the tree of the h iteration is built over the rank's
          # extended set, so the neighbour sums run in another order: round-off (measured after 25
          # steps: 2.3e-16 in positions, 6e-16 in rho). 1e-12 allows for its growth over the steps.
-         ("tests/evrard.yaml", ["--set", "run.max_steps=25", "--set", "output.snapshot_interval=0.1"], 1e-12)]
+         ("tests/evrard.yaml", ["--set", "run.max_steps=25", "--set", "output.snapshot_interval=0.1"], 1e-12),
+         # Sinks, replicated on every rank (docs/mpi.md §3): a sink forms at the centre at step 82
+         # and takes in 215 particles of every rank by step 137 (direct gravity, adaptive h). The
+         # sink sits at the centre of a symmetric cloud, where its coordinates and acceleration are
+         # round-off about zero (1e-17, 1e-14): they are measured against the gas's scale below.
+         ("tests/sink_collapse.yaml", [], 1e-12)]
+
+# The Boss-Bodenheimer collapse (configs/examples/boss_bodenheimer.yaml) at 2000 particles with
+# global steps, run on one rank to t = 1.635, just before its first sink forms; its last snapshot is
+# the start of 33 steps on 1, 2 and 3 ranks (adaptive h, tree gravity with adaptive softening), in
+# which the sink forms at step 14 from 55 particles and accretes 30 more.
+bb = os.path.join(source, "configs", "examples", "boss_bodenheimer.yaml")
+prelude = os.path.join(work, "boss_bodenheimer_prelude")
+status, text = run(cloudfall, "run", bb, "--output", prelude, "-q", "--set", "run.timesteps=global",
+                   "--set", "initial_conditions.particles=2000", "--set", "run.end_time=1.635",
+                   "--set", "output.snapshot_interval=1.635", env=dict(env, OMP_NUM_THREADS="2"))
+check(status == 0 and os.path.exists(os.path.join(prelude, "snapshot_0001.h5")),
+      "Boss-Bodenheimer prelude: runs to t = 1.635 (exit %d)" % status)
+with open(bb) as f:
+    lines = [l for l in f if not l.startswith("#")]
+bb_sinks = write(os.path.join(work, "boss_bodenheimer_sinks.yaml"), "".join(
+    "run: {end_time: 0.016, seed: 1979, dt_max: 0.005}\n" if l.startswith("run:") else
+    "output: {dir: out, snapshot_interval: 0.004}\n" if l.startswith("output:") else
+    "initial_conditions: {plugin: snapshot, file: %s}\n" % os.path.join(prelude, "snapshot_0001.h5")
+    if l.startswith("initial_conditions:") else l for l in lines))
+CASES.append((bb_sinks, [], 0.0))
+
 config = None
 for case, extra, tol in CASES:
     config = os.path.join(source, "configs", case)
@@ -96,7 +124,11 @@ for case, extra, tol in CASES:
             for k in a:
                 if k not in b or a[k].shape != b[k].shape or a[k].dtype.kind != "f":
                     continue
-                scale = max(np.max(np.abs(a[k])), 1e-300)
+                # The field's scale: its largest value in any particle type (a sink's coordinates
+                # against the gas's).
+                field = k.split("/", 1)[-1]
+                scale = max([np.max(np.abs(v)) for j, v in a.items()
+                             if j.split("/", 1)[-1] == field and v.size and v.dtype.kind == "f"] + [1e-300])
                 d = float(np.max(np.abs(a[k] - b[k]))) / scale if a[k].size else 0.0
                 if d > worst:
                     worst, worst_key = d, snap + " " + k
@@ -109,6 +141,13 @@ for case, extra, tol in CASES:
             e = max(abs(float(r[7]) - float(q[7])) / abs(float(q[7])) for r, q in zip(rows, ref_rows))
             check(e <= max(tol, 1e-12), "%s, %d ranks: e_tot within %g of the 1-rank run (worst %.2g)"
                   % (name, ranks, max(tol, 1e-12), e))
+        if os.path.exists(os.path.join(one, "sinks.csv")):  # rank 0's, the sinks being the same on every rank
+            with open(os.path.join(one, "sinks.csv")) as f1, open(os.path.join(out, "sinks.csv")) as fk:
+                s1, sk = f1.read().splitlines(), fk.read().splitlines()
+            ok = len(s1) == len(sk) > 1 and (s1 == sk if tol == 0 else all(
+                l1.split(",")[:3] == lk.split(",")[:3] for l1, lk in zip(s1, sk)))
+            check(ok, "%s, %d ranks: sinks.csv %s the 1-rank run's (%d lines)"
+                  % (name, ranks, "is" if tol == 0 else "has the rows of", len(sk)))
         with open(os.path.join(out, "run.log")) as f:
             log = f.read()
         check("decomposition:" in log, "%s, %d ranks: run.log from rank 0 with the decomposition" % (name, ranks))
@@ -128,12 +167,13 @@ with open(os.path.join(out, "run.log")) as f:
     check("deliberate failure on rank 1" in f.read(), "failing rank: its message is in run.log")
 check(not any(".tmp." in f for f in os.listdir(out)), "failing rank: no temporary file left")
 
-# 3. A module that is not distributed (the sinks): refused before anything is written.
-bb = os.path.join(source, "configs", "examples", "boss_bodenheimer.yaml")
+# 3. A module that is not distributed (a fixture: every module of the project is): refused before
+# anything is written.
 out = os.path.join(work, "refused")
-status, text = mpi(2, "run", bb, "--output", out, "-q", "--set", "run.timesteps=global")
-check(status == 1 and "sinks 'bbp95'" in text and "not support distributed runs" in text and "docs/mpi.md" in text,
-      "not distributed: refused naming the module (exit %d)" % status)
+status, text = mpi(2, "run", os.path.join(source, "configs", "tests", "freefall_mpi.yaml"), "--output", out, "-q",
+                   "--plugin-path", fixtures, "--set", "heating.plugin=nan_injector")
+check(status == 1 and "heating 'nan_injector'" in text and "not support distributed runs" in text
+      and "docs/mpi.md" in text, "not distributed: refused naming the module (exit %d)" % status)
 check(not os.path.exists(out), "not distributed: no output folder")
 out = os.path.join(work, "too_few")
 status, text = mpi(3, "run", os.path.join(source, "configs", "tests", "freefall_mpi.yaml"), "--output", out, "-q",
@@ -176,6 +216,24 @@ for resume_ranks in (3, 1):
     check([r[:3] for r in rows] == [q[:3] for q in ref],
           "2-rank checkpoint resumed on %d rank(s): stats.csv has the steps and times of the run left alone"
           % resume_ranks)
+
+# The same with a sink: the Boss-Bodenheimer run stopped on 2 ranks at step 20, six steps after
+# its sink formed, and resumed on 3 (the sinks and their records from rank 0's rows of the file).
+bb_alone = os.path.join(work, "boss_bodenheimer_sinks_ranks1")
+out = os.path.join(work, "resume_sinks_on_3")
+status, text = mpi(2, "run", bb_sinks, "--output", out, "-q", "--set", "run.max_steps=20")
+check(status == 4, "sinks, 2 ranks: stopped at run.max_steps with a checkpoint (exit %d)" % status)
+status, text = mpi(3, "resume", out, "-q", "--set", "run.max_steps=100000")
+check(status == 0, "sinks: the 2-rank checkpoint resumed on 3 ranks (exit %d)" % status)
+snaps = sorted(f for f in os.listdir(bb_alone) if f.startswith("snapshot_") and f.endswith(".h5"))
+identical = status == 0 and sorted(f for f in os.listdir(out) if f.startswith("snapshot_") and f.endswith(".h5")) == snaps
+for snap in snaps if identical else []:
+    a, _ = snapshot_fields(os.path.join(bb_alone, snap))
+    b, _ = snapshot_fields(os.path.join(out, snap))
+    identical = identical and set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a)
+with open(os.path.join(bb_alone, "sinks.csv")) as f1, open(os.path.join(out, "sinks.csv")) as f2:
+    identical = identical and f1.read() == f2.read()
+check(identical, "sinks: resumed on 3 ranks, every snapshot and sinks.csv bit-identical to the 1-rank run")
 
 # 5. SIGTERM to mpirun reaches every rank: they stop after the same step, write one checkpoint
 # together and exit 128 + 15; resumed on 2 ranks the run ends bit-identical to the run left alone.

@@ -202,7 +202,7 @@ class SnapshotWriter {
   void write(const Particles& p, const SnapshotMeta& meta, const std::vector<DatasetInfo>& extras) {
     for (ParticleType t : all_particle_types) {  // this rank's rows of each type's datasets
       const auto k = static_cast<std::size_t>(t);
-      const std::vector<std::size_t> n = world().counts(p.of(t).size());
+      const std::vector<std::size_t> n = world().counts(rows_of(p.of(t)));
       offset_[k] = 0;
       total_[k] = 0;
       for (int r = 0; r < static_cast<int>(n.size()); ++r) {
@@ -422,7 +422,7 @@ class SnapshotWriter {
     group_name_ = type_group(q.type());
     type_ = static_cast<std::size_t>(q.type());
     Hid g = make_group(group_name_.c_str(), true);
-    const std::size_t n = q.size();
+    const std::size_t n = rows_of(q);
     write_dataset(g.get(), {kIdsName, 1, "1", 1.0, "particle identifier"}, q.id.data(), n, H5T_STD_I64LE,
                   H5T_NATIVE_INT64);
     std::vector<double> buf(3 * n);
@@ -444,6 +444,9 @@ class SnapshotWriter {
                     q.field(f.name), n, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
     }
   }
+
+  // The rows this rank writes of set q: all of them, or none of a replicated type but on rank 0.
+  static std::size_t rows_of(const ParticleSet& q) { return world().owns(q.type()) ? q.size() : 0; }
 
   std::string group_name_ = kGas;
   std::string path_, file_name_;

@@ -56,6 +56,7 @@ std::size_t keep_rank_share(Particles& p, const Comm& comm) {
   all.reserve(p.total_size());
   for (ParticleType t : all_particle_types) {
     const ParticleSet& q = p.of(t);
+    if (Comm::replicated(t)) continue;  // every rank keeps them all
     for (std::size_t i = 0; i < q.size(); ++i)
       all.push_back({morton_key(q.x[i], q.y[i], q.z[i], lo, side), static_cast<int>(t), q.id[i], i});
   }
@@ -68,12 +69,17 @@ std::size_t keep_rank_share(Particles& p, const Comm& comm) {
   const std::size_t end = n * (r + 1) / static_cast<std::size_t>(ranks);
   std::vector<std::vector<std::size_t>> kept(particle_type_count);
   for (std::size_t k = begin; k < end; ++k) kept[static_cast<std::size_t>(all[k].type)].push_back(all[k].index);
+  std::size_t replicated = 0;
   for (ParticleType t : all_particle_types) {
+    if (Comm::replicated(t)) {
+      replicated += p.of(t).size();
+      continue;
+    }
     auto& v = kept[static_cast<std::size_t>(t)];
     std::sort(v.begin(), v.end());
     p.of(t).keep(v);
   }
-  return end - begin;
+  return end - begin + replicated;
 }
 
 }  // namespace cloudfall::core

@@ -17,6 +17,7 @@ std::uint64_t morton_key(double x, double y, double z, const double lo[3], doubl
 // For particles that every rank holds whole and identically (the initial conditions): keeps this
 // rank's piece in every set, in their former order (ParticleSet::keep). The cut depends only on
 // the particles and the rank count, so every rank computes the same one without communicating.
+// A replicated type (Comm::replicated, the sinks) is not cut: every rank keeps all of it.
 // Returns the number of particles (all types) this rank keeps.
 std::size_t keep_rank_share(Particles& p, const Comm& comm);
 

@@ -52,7 +52,7 @@ Totals compute_totals(const State& s, const DiagnosticView& v) {
   }
   // The other particle types: kinetic and potential energy, momentum and angular momentum.
   for (ParticleType type : all_particle_types) {
-    if (type == ParticleType::Gas) continue;
+    if (type == ParticleType::Gas || !world().owns(type)) continue;  // a replicated type: rank 0's copy
     const ParticleSet& q = p.of(type);
     const std::size_t nq = q.size();
     if (nq == 0) continue;

@@ -221,11 +221,10 @@ void MultigridGravityModule::solve_all(State& s) {
 
 // Several ranks (docs/mpi.md §3): the solve of solve_all on every rank's particles, gathered in the
 // one-rank order, so that the grid, its box and every particle's field are those of a one-rank run;
-// each rank interpolates to its own particles only (the mask) and keeps their field.
+// each rank interpolates to its own particles only (the mask; the replicated sinks on every rank)
+// and keeps their field.
 void MultigridGravityModule::solve_distributed(State& s) {
   Particles& p = s.particles;
-  if (world().max(static_cast<long long>(p.sinks().size())) > 0)
-    throw Error("gravity multigrid: sinks do not run on several ranks yet (docs/mpi.md)");
   if (!active_.all()) throw Error("gravity multigrid: individual time steps do not run on several ranks yet");
   const std::size_t n = massive_.n;
   all_.gather(p, massive_, massive_.h);

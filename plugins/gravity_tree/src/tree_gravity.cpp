@@ -166,13 +166,12 @@ void TreeGravity::accelerations(State& s) {
 
 // Several ranks (docs/mpi.md §3): the walk of a one-rank run over every rank's particles, gathered
 // in its order (AllMassive): the same tree and the same field, bit for bit; each rank walks for its
-// own particles only (the mask) and keeps their field. The relative criterion's |a_old| is gathered
-// into the same order, so every rank holds the one-rank run's array.
+// own particles only (the mask; the replicated sinks on every rank) and keeps their field. The
+// relative criterion's |a_old| is gathered into the same order, so every rank holds the one-rank
+// run's array.
 void TreeGravity::walk_distributed(State& s, const tree_gravity::Sources& local, tree_gravity::WalkOptions& opt,
                                    bool adaptive) {
   Particles& p = s.particles;
-  if (world().max(static_cast<long long>(p.sinks().size())) > 0)
-    throw Error("gravity tree: sinks do not run on several ranks yet (docs/mpi.md)");
   if (!active_.all()) throw Error("gravity tree: individual time steps do not run on several ranks yet");
   const std::size_t n = massive_.n;
   all_.gather(p, massive_, local.eps);

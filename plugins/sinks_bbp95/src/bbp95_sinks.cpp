@@ -1,5 +1,6 @@
 #include "bbp95_sinks.hpp"
 
+#include <cloudfall/comm.hpp>
 #include <cloudfall/errors.hpp>
 #include <cloudfall/neighbours.hpp>
 
@@ -10,6 +11,7 @@
 #include <numeric>
 #include <string>
 
+#include "gas_rows.hpp"
 #include "sink_physics.hpp"
 
 namespace cloudfall::plugins {
@@ -108,7 +110,7 @@ void Bbp95Sinks::setup(State& s) {
   m_mass_ = s.declare_metric("sinks.mass", "total mass of the sink particles (code units)");
   m_formed_ = s.declare_metric("sinks.formed", "sinks created so far");
   m_accreted_ = s.declare_metric("sinks.accreted", "gas particles accreted so far (creation included)");
-  if (next_id_ < 0) next_id_ = s.particles.next_id();
+  if (next_id_ < 0) next_id_ = world().max(static_cast<long long>(s.particles.next_id()));  // over every rank
   last_time_ = s.time();
   ParticleSet& q = s.particles.sinks();
   // Sinks of the initial conditions (a snapshot) without these fields get the configured ones.
@@ -153,16 +155,30 @@ void Bbp95Sinks::accrete(State& s, SinkUpdate& out, std::vector<std::uint8_t>& g
       if (t.accrete && t.energy < best) best = t.energy, target[i] = static_cast<int>(k);
     }
   }
+  // Every rank's accreted particles, in ID order, each added to its sink in that order: the same
+  // sums on every rank (the sinks are replicated) and on any rank count.
+  std::vector<std::size_t> mine;
+  std::vector<double> tag;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (target[i] < 0) continue;
+    mine.push_back(i);
+    tag.push_back(target[i]);
+    gone[i] = 1;
+    out.removed_gas.push_back(i);
+  }
+  const sinks::GasRows g = sinks::gather_gas(p, act, mine, tag);
   double* spin = q.data(f_spin_);
   std::vector<sinks::Body> bodies(ns);
   for (std::size_t k = 0; k < ns; ++k) bodies[k] = body_of(q, k, spin);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (target[i] < 0) continue;
-    const auto k = static_cast<std::size_t>(target[i]);
-    sinks::absorb(bodies[k], body_of(p, i, nullptr));
-    gained[k] += p.m[i];
-    gone[i] = 1;
-    out.removed_gas.push_back(i);
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    const auto k = static_cast<std::size_t>(g.tag[j]);
+    sinks::Body b;
+    b.m = g.m[j];
+    b.x = {g.x[j], g.y[j], g.z[j]};
+    b.v = {g.vx[j], g.vy[j], g.vz[j]};
+    b.a = {g.ax[j], g.ay[j], g.az[j]};
+    sinks::absorb(bodies[k], b);
+    gained[k] += g.m[j];
     ++accreted_;
   }
   for (std::size_t k = 0; k < ns; ++k)
@@ -210,52 +226,85 @@ void Bbp95Sinks::merge(State& s, SinkUpdate& out, std::vector<double>& gained) {
 // Creation: every gas particle above the density threshold and farther than the exclusion radius
 // from every sink is a candidate; in order of decreasing density (ties: lower id first), the
 // candidate's group, itself and the gas within the accretion radius, is tested (sink_physics.hpp)
-// and, when every check passes, replaced by one sink. Serial: candidates are few.
+// and, when every check passes, replaced by one sink. Serial: candidates are few. On several
+// ranks the candidates and the gas around them are gathered from every rank, and every rank runs
+// the loop on the same rows in ID order, so that the sinks stay the same on every rank.
 void Bbp95Sinks::create(State& s, std::vector<std::uint8_t>& gone, SinkUpdate& out) {
   Particles& p = s.particles;
   ParticleSet& q = p.sinks();
   const ActiveSet& act = s.active();
-  std::vector<std::size_t> cand;
+  const Comm& w = world();
+  auto free_of_sinks = [&](double x, double y, double z) {
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      const double dx = x - q.x[k], dy = y - q.y[k], dz = z - q.z[k];
+      if (dx * dx + dy * dy + dz * dz < r_exclusion_ * r_exclusion_) return false;
+    }
+    return true;
+  };
+  std::vector<double> mine_xyz;  // this rank's candidates
+  std::vector<std::uint8_t> is_cand(p.size(), 0);
   const std::size_t n_active = act.count(ParticleType::Gas, p.size());
   for (std::size_t a = 0; a < n_active; ++a) {
     const std::size_t i = act.at(ParticleType::Gas, a);
-    if (gone[i] || !(p.rho[i] > rho_threshold_)) continue;
-    bool free = true;
-    for (std::size_t k = 0; k < q.size() && free; ++k) free = dist2(p, i, q, k) >= r_exclusion_ * r_exclusion_;
-    if (free) cand.push_back(i);
+    if (gone[i] || !(p.rho[i] > rho_threshold_) || !free_of_sinks(p.x[i], p.y[i], p.z[i])) continue;
+    is_cand[i] = 1;
+    mine_xyz.insert(mine_xyz.end(), {p.x[i], p.y[i], p.z[i]});
   }
-  if (cand.empty()) return;
+  // The groups may span ranks: every rank's gas within the accretion radius of any candidate is
+  // gathered to every rank (gas_rows.hpp), and every rank runs the same serial loop over it.
+  const std::vector<double> cand_xyz = w.all_gather(mine_xyz);
+  if (cand_xyz.empty()) return;
+  NeighbourBuffer buf;
+  std::vector<std::size_t> near;
+  {
+    CellList cells;
+    cells.build(p.x.data(), p.y.data(), p.z.data(), p.size(), r_acc_, p.domain);
+    std::vector<std::uint8_t> taken(p.size(), 0);
+    for (std::size_t c = 0; c < cand_xyz.size(); c += 3) {
+      cells.collect(cand_xyz[c], cand_xyz[c + 1], cand_xyz[c + 2], r_acc_, buf);
+      for (std::size_t k = 0; k < buf.count; ++k) {
+        const std::size_t j = cells.order()[buf.j[k]];
+        if (!gone[j]) taken[j] = 1;
+      }
+    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (taken[i] || is_cand[i]) near.push_back(i);
+  }
+  std::vector<double> tag(near.size());
+  for (std::size_t k = 0; k < near.size(); ++k) tag[k] = is_cand[near[k]];
+  const sinks::GasRows r = sinks::gather_gas(p, act, near, tag);
+  std::vector<std::size_t> cand;
+  for (std::size_t j = 0; j < r.size(); ++j)
+    if (r.tag[j] != 0) cand.push_back(j);
   std::sort(cand.begin(), cand.end(), [&](std::size_t a, std::size_t b) {
-    return p.rho[a] != p.rho[b] ? p.rho[a] > p.rho[b] : p.id[a] < p.id[b];
+    return r.rho[a] != r.rho[b] ? r.rho[a] > r.rho[b] : r.id[a] < r.id[b];
   });
   CellList cells;
-  cells.build(p.x.data(), p.y.data(), p.z.data(), p.size(), r_acc_, p.domain);
-  NeighbourBuffer buf;
+  cells.build(r.x.data(), r.y.data(), r.z.data(), r.size(), r_acc_, p.domain);
+  std::vector<std::uint8_t> taken(r.size(), 0);
   sinks::Group g;
   for (std::size_t c : cand) {
-    if (gone[c]) continue;
-    bool free = true;  // the sinks made earlier in this loop count too
-    for (std::size_t k = 0; k < q.size() && free; ++k) free = dist2(p, c, q, k) >= r_exclusion_ * r_exclusion_;
-    if (!free) continue;
-    cells.collect(p.x[c], p.y[c], p.z[c], r_acc_, buf);
+    // The sinks made earlier in this loop count too.
+    if (taken[c] || !free_of_sinks(r.x[c], r.y[c], r.z[c])) continue;
+    cells.collect(r.x[c], r.y[c], r.z[c], r_acc_, buf);
     std::vector<std::size_t> members;
     bool synchronised = true;  // at a sub-step: every member's step ends now (else: later)
     for (std::size_t k = 0; k < buf.count; ++k) {
       const std::size_t j = cells.order()[buf.j[k]];
-      if (gone[j]) continue;
+      if (taken[j]) continue;
       members.push_back(j);
-      synchronised = synchronised && act.gas_active(j);
+      synchronised = synchronised && r.active[j];
     }
     if (!synchronised) continue;
-    std::sort(members.begin(), members.end());
+    std::sort(members.begin(), members.end());  // ID order
     g = sinks::Group{};
     std::size_t at = 0;
     for (std::size_t j : members) {
       if (j == c) at = g.size();
-      g.x.push_back(p.x[j]), g.y.push_back(p.y[j]), g.z.push_back(p.z[j]);
-      g.vx.push_back(p.vx[j]), g.vy.push_back(p.vy[j]), g.vz.push_back(p.vz[j]);
-      g.ax.push_back(p.ax[j]), g.ay.push_back(p.ay[j]), g.az.push_back(p.az[j]);
-      g.m.push_back(p.m[j]), g.h.push_back(p.h[j]), g.u.push_back(p.u[j]), g.phi.push_back(p.phi[j]);
+      g.x.push_back(r.x[j]), g.y.push_back(r.y[j]), g.z.push_back(r.z[j]);
+      g.vx.push_back(r.vx[j]), g.vy.push_back(r.vy[j]), g.vz.push_back(r.vz[j]);
+      g.ax.push_back(r.ax[j]), g.ay.push_back(r.ay[j]), g.az.push_back(r.az[j]);
+      g.m.push_back(r.m[j]), g.h.push_back(r.h[j]), g.u.push_back(r.u[j]), g.phi.push_back(r.phi[j]);
     }
     sinks::GroupEnergies e;
     const sinks::Verdict v = sinks::creation_verdict(g, at, static_cast<std::size_t>(min_members_), &e);
@@ -268,7 +317,7 @@ void Bbp95Sinks::create(State& s, std::vector<std::uint8_t>& gone, SinkUpdate& o
     q.resize(k + 1);
     q.id[k] = next_id_++;
     q.h[k] = softening_;
-    q.phi[k] = p.phi[c];
+    q.phi[k] = r.phi[c];
     double* spin = q.data(f_spin_);
     store(q, k, b, spin);
     // merge_group's spin is the members' angular momentum about the centre of mass.
@@ -277,10 +326,7 @@ void Bbp95Sinks::create(State& s, std::vector<std::uint8_t>& gone, SinkUpdate& o
     q.data(f_accreted_)[k] = b.m;
     q.data(f_synced_)[k] = b.m;
     q.data(f_rate_)[k] = 0.0;
-    for (std::size_t j : members) {
-      gone[j] = 1;
-      out.removed_gas.push_back(j);
-    }
+    for (std::size_t j : members) taken[j] = 1;
     accreted_ += static_cast<long long>(members.size());
     ++formed_;
     if (s.log)
@@ -290,6 +336,12 @@ void Bbp95Sinks::create(State& s, std::vector<std::uint8_t>& gone, SinkUpdate& o
                   num(b.x[1]) + ", " + num(b.x[2]) + "); thermal/|grav| = " + num(e.alpha()) +
                   ", rotational/|grav| = " + num(e.beta()));
   }
+  // This rank's members leave.
+  for (std::size_t j = 0; j < r.size(); ++j)
+    if (taken[j] && r.rank[j] == w.rank()) {
+      gone[r.index[j]] = 1;
+      out.removed_gas.push_back(r.index[j]);
+    }
 }
 
 void Bbp95Sinks::update(State& s, SinkUpdate& out) {
@@ -367,6 +419,7 @@ void Bbp95Sinks::dt_limits(const State& s, ParticleType t, double* limit) const 
   double shortest = kInf;
   for (std::size_t j = 0; j < s.particles.size(); ++j)
     if (gas_dt[j] > 0) shortest = std::min(shortest, gas_dt[j]);
+  shortest = world().min(shortest);  // every rank holds every sink, so every rank is here
   for (std::size_t k = 0; k < count; ++k) {
     const std::size_t i = a.at(t, k);
     limit[i] = std::min(limit[i], shortest);

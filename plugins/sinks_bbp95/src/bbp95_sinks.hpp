@@ -21,6 +21,7 @@ class Bbp95Sinks final : public Sinks {
   double dt_limit(const State& s) const override;
   void dt_limits(const State& s, ParticleType t, double* limit) const override;
   bool supports_individual_steps() const override { return true; }
+  bool supports_distributed() const override { return true; }
   void finish(State& s) override;
   void save_state(ModuleState& st) const override;
   void restore_state(const ModuleState& st) override;

@@ -2,7 +2,9 @@
 // the whole set (direct summation, the multigrid's snug grid): gathered in the order of a one-rank
 // run, gas first, then each type, each by particle ID (the order the initial conditions make them
 // in), so that a solver summing in index order gives the one-rank result bit for bit. On one rank it
-// is a copy. Memory: five doubles per particle of the run on every rank.
+// is a copy. A replicated type (Comm::replicated, the sinks), which every rank holds whole, enters
+// once, from rank 0; every rank's copy has its row (rows, mask), so every rank computes the forces
+// on it, the same on each. Memory: five doubles per particle of the run on every rank.
 #pragma once
 
 #include <cstdint>
@@ -35,7 +37,7 @@ class CLOUDFALL_API AllMassive {
 
  private:
   std::vector<std::size_t> order_;    // gathered place -> index in the ranks' concatenation
-  std::size_t local_ = 0;
+  std::vector<std::size_t> contributed_;  // this rank's entries in the gather (not a replicated copy)
 };
 
 }  // namespace cloudfall

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cloudfall/export.hpp"
+#include "cloudfall/particles.hpp"
 
 namespace cloudfall {
 
@@ -21,6 +22,13 @@ class CLOUDFALL_API Comm {
   int size() const { return size_; }
   bool root() const { return rank_ == 0; }
   bool distributed() const { return size_ > 1; }
+  // Particle types that every rank holds whole and identically in a distributed run (docs/mpi.md
+  // §2): the sinks, few, and needed by every rank's gas. Every rank updates its copy the same way;
+  // rank 0's counts in sums, gathers and files.
+  static constexpr bool replicated(ParticleType t) { return t == ParticleType::Sink; }
+  // Whether this rank's particles of type t are its own to count, gather and write: every type but
+  // a replicated one, whose copy is rank 0's.
+  bool owns(ParticleType t) const { return root() || !replicated(t); }
 
   // Reductions over every rank. The sum of doubles adds the ranks' values in rank order, so its
   // result is the same on every rank (it depends on the rank count only through that order).

@@ -2,9 +2,9 @@
 #pragma once
 
 #ifndef CLOUDFALL_SDK_ABI
-#define CLOUDFALL_SDK_ABI 5
+#define CLOUDFALL_SDK_ABI 6
 #endif
-#define CLOUDFALL_SDK_VERSION "0.5.0"
+#define CLOUDFALL_SDK_VERSION "0.6.0"
 
 namespace cloudfall {
 inline constexpr int sdk_abi = CLOUDFALL_SDK_ABI;
