@@ -94,6 +94,58 @@ bb_sinks = write(os.path.join(work, "boss_bodenheimer_sinks.yaml"), "".join(
     if l.startswith("initial_conditions:") else l for l in lines))
 CASES.append((bb_sinks, [], 0.0))
 
+def compare(name, ranks, one, out, tol):
+    """The run in `out` (on `ranks` ranks) against the 1-rank run in `one`: the same snapshots, every
+    field within `tol` of the field's scale, unique IDs, the same steps, e_tot and e_rad, sinks.csv."""
+    snaps = sorted(f for f in os.listdir(one) if f.startswith("snapshot_") and f.endswith(".h5"))
+    check(sorted(f for f in os.listdir(out) if f.startswith("snapshot_") and f.endswith(".h5")) == snaps,
+          "%s, %d ranks: the same snapshots" % (name, ranks))
+    worst, worst_key = 0.0, ""
+    for snap in snaps:
+        if not os.path.exists(os.path.join(out, snap)):
+            continue
+        a, ids_a = snapshot_fields(os.path.join(one, snap))
+        b, ids_b = snapshot_fields(os.path.join(out, snap))
+        for g, i in ids_b.items():
+            check(len(np.unique(i)) == len(i) and np.array_equal(np.sort(i), np.sort(ids_a.get(g, []))),
+                  "%s, %d ranks, %s %s: %d IDs, unique, the 1-rank run's" % (name, ranks, snap, g, len(i)))
+        check(set(a) == set(b), "%s, %d ranks, %s: the same datasets" % (name, ranks, snap))
+        for k in a:
+            if k not in b or a[k].shape != b[k].shape or a[k].dtype.kind != "f":
+                continue
+            # The field's scale: its largest value in any particle type (a sink's coordinates
+            # against the gas's).
+            field = k.split("/", 1)[-1]
+            scale = max([np.max(np.abs(v)) for j, v in a.items()
+                         if j.split("/", 1)[-1] == field and v.size and v.dtype.kind == "f"] + [1e-300])
+            d = float(np.max(np.abs(a[k] - b[k]))) / scale if a[k].size else 0.0
+            if d > worst:
+                worst, worst_key = d, snap + " " + k
+    check(worst <= tol, "%s, %d ranks: every field of every snapshot within %g of the 1-rank run "
+          "(relative to the field's largest value; worst %.3g, %s)" % (name, ranks, tol, worst, worst_key))
+    _, ref_rows = stats_rows(os.path.join(one, "stats.csv"))
+    _, rows = stats_rows(os.path.join(out, "stats.csv"))
+    same_steps = len(rows) == len(ref_rows) and all(r[0] == q[0] for r, q in zip(rows, ref_rows))
+    check(same_steps, "%s, %d ranks: stats.csv has the same steps" % (name, ranks))
+    if same_steps:
+        # e_tot; e_rad, summed over the ranks in another order (round-off).
+        for col, what in ((7, "e_tot"), (6, "e_rad")):
+            e = max(abs(float(r[col]) - float(q[col])) / max(abs(float(q[col])), 1e-300) for r, q in zip(rows, ref_rows))
+            check(e <= max(tol, 1e-12), "%s, %d ranks: %s within %g of the 1-rank run (worst %.2g)"
+                  % (name, ranks, what, max(tol, 1e-12), e))
+    if os.path.exists(os.path.join(one, "sinks.csv")):  # rank 0's, the sinks being the same on every rank
+        with open(os.path.join(one, "sinks.csv")) as f1, open(os.path.join(out, "sinks.csv")) as fk:
+            s1, sk = f1.read().splitlines(), fk.read().splitlines()
+        ok = len(s1) == len(sk) > 1 and (s1 == sk if tol == 0 else all(
+            l1.split(",")[:3] == lk.split(",")[:3] for l1, lk in zip(s1, sk)))
+        check(ok, "%s, %d ranks: sinks.csv %s the 1-rank run's (%d lines)"
+              % (name, ranks, "is" if tol == 0 else "has the rows of", len(sk)))
+    with open(os.path.join(out, "run.log")) as f:
+        log = f.read()
+    check("decomposition:" in log, "%s, %d ranks: run.log from rank 0 with the decomposition" % (name, ranks))
+    return log
+
+
 config = None
 for case, extra, tol in CASES:
     config = os.path.join(source, "configs", case)
@@ -103,7 +155,6 @@ for case, extra, tol in CASES:
     check(status in (0, 4), "%s, 1 rank: runs" % name)
     snaps = sorted(f for f in os.listdir(one) if f.startswith("snapshot_") and f.endswith(".h5"))
     check(len(snaps) >= 2, "%s, 1 rank: %d snapshots" % (name, len(snaps)))
-    _, ref_rows = stats_rows(os.path.join(one, "stats.csv"))
     for ranks in (2, 3):
         out = os.path.join(work, "%s_ranks%d" % (name, ranks))
         status, text = mpi(ranks, "run", config, "--output", out, "-q", *extra)
@@ -111,46 +162,25 @@ for case, extra, tol in CASES:
         if status not in (0, 4):
             print(text)
             continue
-        check(sorted(f for f in os.listdir(out) if f.startswith("snapshot_") and f.endswith(".h5")) == snaps,
-              "%s, %d ranks: the same snapshots" % (name, ranks))
-        worst, worst_key = 0.0, ""
-        for snap in snaps:
-            a, ids_a = snapshot_fields(os.path.join(one, snap))
-            b, ids_b = snapshot_fields(os.path.join(out, snap))
-            for g, i in ids_b.items():
-                check(len(np.unique(i)) == len(i) and np.array_equal(np.sort(i), np.sort(ids_a.get(g, []))),
-                      "%s, %d ranks, %s %s: %d IDs, unique, the 1-rank run's" % (name, ranks, snap, g, len(i)))
-            check(set(a) == set(b), "%s, %d ranks, %s: the same datasets" % (name, ranks, snap))
-            for k in a:
-                if k not in b or a[k].shape != b[k].shape or a[k].dtype.kind != "f":
-                    continue
-                # The field's scale: its largest value in any particle type (a sink's coordinates
-                # against the gas's).
-                field = k.split("/", 1)[-1]
-                scale = max([np.max(np.abs(v)) for j, v in a.items()
-                             if j.split("/", 1)[-1] == field and v.size and v.dtype.kind == "f"] + [1e-300])
-                d = float(np.max(np.abs(a[k] - b[k]))) / scale if a[k].size else 0.0
-                if d > worst:
-                    worst, worst_key = d, snap + " " + k
-        check(worst <= tol, "%s, %d ranks: every field of every snapshot within %g of the 1-rank run "
-              "(relative to the field's largest value; worst %.3g, %s)" % (name, ranks, tol, worst, worst_key))
-        _, rows = stats_rows(os.path.join(out, "stats.csv"))
-        same_steps = len(rows) == len(ref_rows) and all(r[0] == q[0] for r, q in zip(rows, ref_rows))
-        check(same_steps, "%s, %d ranks: stats.csv has the same steps" % (name, ranks))
-        if same_steps:
-            e = max(abs(float(r[7]) - float(q[7])) / abs(float(q[7])) for r, q in zip(rows, ref_rows))
-            check(e <= max(tol, 1e-12), "%s, %d ranks: e_tot within %g of the 1-rank run (worst %.2g)"
-                  % (name, ranks, max(tol, 1e-12), e))
-        if os.path.exists(os.path.join(one, "sinks.csv")):  # rank 0's, the sinks being the same on every rank
-            with open(os.path.join(one, "sinks.csv")) as f1, open(os.path.join(out, "sinks.csv")) as fk:
-                s1, sk = f1.read().splitlines(), fk.read().splitlines()
-            ok = len(s1) == len(sk) > 1 and (s1 == sk if tol == 0 else all(
-                l1.split(",")[:3] == lk.split(",")[:3] for l1, lk in zip(s1, sk)))
-            check(ok, "%s, %d ranks: sinks.csv %s the 1-rank run's (%d lines)"
-                  % (name, ranks, "is" if tol == 0 else "has the rows of", len(sk)))
-        with open(os.path.join(out, "run.log")) as f:
-            log = f.read()
-        check("decomposition:" in log, "%s, %d ranks: run.log from rank 0 with the decomposition" % (name, ranks))
+        compare(name, ranks, one, out, tol)
+
+# Rebalancing (docs/mpi.md §2), forced every 3 steps (any imbalance above 1e-9): the particles move
+# between the ranks with their fields and the modules' per-particle records, and the runs stay the
+# 1-rank run's, bit for bit with global h and with the sinks' run.
+FORCED = ["--set", "run.rebalance=1e-9", "--set", "run.rebalance_every=3"]
+for case, extra, tol, ranks in (("paper/maclaurin_cooling_4k.yaml", CASES[1][1], 0.0, 2),
+                                (bb_sinks, [], 0.0, 3), ("tests/evrard.yaml", CASES[3][1], 1e-12, 2)):
+    name = os.path.basename(case).replace(".yaml", "")
+    one = os.path.join(work, name + "_ranks1")
+    out = os.path.join(work, "%s_rebalanced_ranks%d" % (name, ranks))
+    status, text = mpi(ranks, "run", os.path.join(source, "configs", case), "--output", out, "-q", *extra, *FORCED)
+    check(status in (0, 4), "%s, rebalanced on %d ranks: runs (exit %d)" % (name, ranks, status))
+    if status not in (0, 4):
+        print(text)
+        continue
+    log = compare(name + " rebalanced", ranks, one, out, tol)
+    check(log.count("rebalance at step") >= 3, "%s, rebalanced on %d ranks: %d rebalances in run.log"
+          % (name, ranks, log.count("rebalance at step")))
 
 # 2. A rank that fails stops the run on every rank, with its message, on the terminal and in run.log.
 throw = write(os.path.join(work, "throw.yaml"),

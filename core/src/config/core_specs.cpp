@@ -30,6 +30,15 @@ ParamSpec run_spec() {
                         "woken by a neighbour on a shorter step joins its new bin at once (Saitoh & Makino 2009); a "
                         "power of two, 0 switches it off")
       .range(0, 1024);
+  s.optional<double>("rebalance", 0.1,
+                     "several ranks (mpirun): when the busiest rank's compute time exceeds the mean by more than "
+                     "this fraction, the particles are cut again along the Morton curve, weighted by each rank's "
+                     "measured time per particle (docs/mpi.md §2); 0: never")
+      .min(0.0);
+  s.optional<long long>("rebalance_every", 20,
+                        "several ranks: the steps over which the ranks' compute times are measured before each "
+                        "test of run.rebalance")
+      .min(1);
   // More threads than the machine has only slows a run down, and a run file is meant to move between
   // machines (a cluster node's file on a laptop): such a value is capped with a warning, not refused.
   // Beyond kMaxThreads it is a typo (libgomp cannot start 100000 threads) and an error.

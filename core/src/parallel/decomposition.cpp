@@ -32,25 +32,37 @@ std::uint64_t morton_key(double x, double y, double z, const double lo[3], doubl
   return morton_spread3(cell(x, lo[0], side)) << 2 | morton_spread3(cell(y, lo[1], side)) << 1 | morton_spread3(cell(z, lo[2], side));
 }
 
-std::size_t keep_rank_share(Particles& p, const Comm& comm) {
-  const int ranks = comm.size();
-  if (ranks <= 1) return p.total_size();
-  double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                  std::numeric_limits<double>::infinity()};
-  double hi[3] = {-lo[0], -lo[1], -lo[2]};
+CurveBox curve_box(const Particles& p, const Comm* over) {
+  const double inf = std::numeric_limits<double>::infinity();
+  CurveBox b;
+  double hi[3] = {-inf, -inf, -inf};
+  for (int d = 0; d < 3; ++d) b.lo[d] = inf;
   for (ParticleType t : all_particle_types) {
+    if (Comm::replicated(t)) continue;
     const ParticleSet& q = p.of(t);
     const std::vector<double>* c[3] = {&q.x, &q.y, &q.z};
     for (int d = 0; d < 3; ++d)
       for (double v : *c[d])
-        if (std::isfinite(v)) lo[d] = std::min(lo[d], v), hi[d] = std::max(hi[d], v);
+        if (std::isfinite(v)) b.lo[d] = std::min(b.lo[d], v), hi[d] = std::max(hi[d], v);
   }
-  double side = 0;
-  for (int d = 0; d < 3; ++d) side = std::max(side, hi[d] - lo[d]);
-  if (!(side > 0)) side = 1;
-  side *= 1 + 1e-9;
+  b.side = 0;
+  for (int d = 0; d < 3; ++d) {
+    if (over) b.lo[d] = over->min(b.lo[d]), hi[d] = over->max(hi[d]);
+    b.side = std::max(b.side, hi[d] - b.lo[d]);
+  }
+  if (!(b.side > 0)) b.side = 1;
+  b.side *= 1 + 1e-9;
   for (int d = 0; d < 3; ++d)
-    if (!std::isfinite(lo[d])) lo[d] = 0;
+    if (!std::isfinite(b.lo[d])) b.lo[d] = 0;
+  return b;
+}
+
+std::size_t keep_rank_share(Particles& p, const Comm& comm) {
+  const int ranks = comm.size();
+  if (ranks <= 1) return p.total_size();
+  const CurveBox box = curve_box(p, nullptr);
+  const double* lo = box.lo;
+  const double side = box.side;
 
   std::vector<Entry> all;
   all.reserve(p.total_size());

@@ -14,6 +14,14 @@ namespace cloudfall::core {
 // The 63-bit Morton key of (x, y, z) in the box [lo, lo + side)^3: 21 bits per axis, interleaved.
 std::uint64_t morton_key(double x, double y, double z, const double lo[3], double side);
 
+// The cube the curve runs through: the bounding box of the particles of every non-replicated type,
+// its side the longest extent (times 1 + 1e-9). With `over`, the box of every rank's particles (collective).
+struct CurveBox {
+  double lo[3];
+  double side;
+};
+CurveBox curve_box(const Particles& p, const Comm* over);
+
 // For particles that every rank holds whole and identically (the initial conditions): keeps this
 // rank's piece in every set, in their former order (ParticleSet::keep). The cut depends only on
 // the particles and the rank count, so every rank computes the same one without communicating.

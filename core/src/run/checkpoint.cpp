@@ -228,9 +228,8 @@ std::string entry_field(std::size_t module, const std::string& key) {
   return std::string("CheckpointRecord") + b + key;
 }
 
-// The modules' per-particle entries (ModuleState::put_particles) moved into fields of a copy of the
-// particles, each entry replaced in its record by a text marker "TYPE COMPONENTS FIELD" ("- 0 -": empty).
-// Returns whether there were any.
+}  // namespace
+
 bool move_entries_to_fields(Checkpoint& c, Particles& copy, const Particles& particles) {
   bool any = false;
   for (std::size_t k = 0; k < c.modules.size(); ++k) {
@@ -258,7 +257,6 @@ bool move_entries_to_fields(Checkpoint& c, Particles& copy, const Particles& par
   return any;
 }
 
-}  // namespace
 
 void write_checkpoint(const std::string& path, const Particles& particles, const Checkpoint& checkpoint) {
   const Comm& w = world();

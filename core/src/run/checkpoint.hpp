@@ -56,6 +56,11 @@ void write_checkpoint(const std::string& path, const Particles& particles, const
 // Throws cloudfall::Error naming the file and what is wrong with it.
 Checkpoint read_checkpoint(const std::string& path, Particles& particles);
 
+// The modules' per-particle entries (ModuleState::put_particles) moved into fields of a copy of the
+// particles, each entry replaced in its record by a text marker "TYPE COMPONENTS FIELD" ("- 0 -":
+// empty). Returns whether there were any (else `copy` is untouched). Collective.
+bool move_entries_to_fields(Checkpoint& c, Particles& copy, const Particles& particles);
+
 // The modules' per-particle record entries (ModuleState::put_particles), which write_checkpoint
 // stores as fields of the particles: moved back from the fields of `particles` (after the core
 // kept this rank's share of them) into the records, and the fields removed.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cloudfall/comm.hpp"
 #include "cloudfall_core/state_control.hpp"
 
 namespace cloudfall::core {
@@ -161,7 +162,7 @@ void CoreDriver::energy_update(State& s, const double* u_start, const double* dt
     }
     check(s, "core", "energy_update");
   }
-  StateControl::add_radiated(s, lost - added);
+  StateControl::add_radiated(s, world().sum(lost - added));  // over every rank's gas
 }
 
 bool CoreDriver::evolves_energy() const { return eos_ && eos_->evolves_energy(); }
@@ -183,7 +184,7 @@ void CoreDriver::energy_update(State& s, const double* u_start, double dt) {
     for (std::size_t i = 0; i < n; ++i) p.u[i] = u_start[i] + dt * p.dudt[i];
     check(s, "core", "energy_update");
   }
-  StateControl::add_radiated(s, lost - dt * source_power_);
+  StateControl::add_radiated(s, world().sum(lost - dt * source_power_));  // over every rank's gas
 }
 
 void CoreDriver::after_drift(State& s) {

@@ -8,14 +8,6 @@ namespace cloudfall::core {
 
 namespace {
 
-using SetField = std::vector<double> ParticleSet::*;
-constexpr SetField kSetFields[] = {&ParticleSet::x,  &ParticleSet::y,  &ParticleSet::z,  &ParticleSet::vx,
-                                   &ParticleSet::vy, &ParticleSet::vz, &ParticleSet::ax, &ParticleSet::ay,
-                                   &ParticleSet::az, &ParticleSet::m,  &ParticleSet::h,  &ParticleSet::phi};
-using GasField = std::vector<double> Particles::*;
-constexpr GasField kGasFields[] = {&Particles::rho, &Particles::u, &Particles::dudt,
-                                   &Particles::P,   &Particles::cs, &Particles::T};
-
 void adopt_set(ParticleSet& from, ParticleSet& to, const std::string& source) {
   const std::string type = particle_type_name(from.type());
   const bool none = from.empty();  // a type with no particles has no group, so no fields, in the file

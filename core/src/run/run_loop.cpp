@@ -58,7 +58,8 @@ std::vector<std::string> split_lines(const std::string& text) {
 
 RunLoop::RunLoop(PreparedRun& run, const RunOptions& options)
     : run_(run), opts_(options), s_(std::make_unique<State>()),
-      individual_(run.config.run.get<std::string>("timesteps") == "individual") {}
+      individual_(run.config.run.get<std::string>("timesteps") == "individual"),
+      rebalancer_(run.config.run.get<double>("rebalance"), run.config.run.get<long long>("rebalance_every")) {}
 
 RunLoop::~RunLoop() = default;
 
@@ -200,6 +201,8 @@ void RunLoop::write_checkpoint() {
 void RunLoop::declare_comm_metric() {
   comm_metric_ = s_->declare_metric(kCommMetric, "several ranks: wall time rank 0 has spent in communication and in "
                                                  "waiting for the other ranks, since the start [s]");
+  imbalance_metric_ = s_->declare_metric("mpi.imbalance", "several ranks: the busiest rank's compute time over the "
+                                                          "mean, less 1, at the last test of run.rebalance");
 }
 
 void RunLoop::log_row() {
@@ -503,6 +506,10 @@ int RunLoop::loop() {
     bool due = checkpoint_every > 0 && wall() - last_checkpoint_wall_ >= checkpoint_every;
     if (world().distributed()) due = world().broadcast(due ? 1LL : 0LL) != 0;  // rank 0's clock decides
     if (due) write_checkpoint();
+    if (s.time() < end * (1 - 1e-12) && s.step() < max_steps) {  // a full synchronisation: the ranks' work evened out
+      rebalancer_.after_step(s, ms_, log_);
+      if (imbalance_metric_.valid()) s.set_metric(imbalance_metric_, rebalancer_.last_imbalance());
+    }
   }
   return finish_run(s.step() % log_every != 0);
 }

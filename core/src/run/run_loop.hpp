@@ -11,6 +11,7 @@
 #include "cloudfall_core/snapshot.hpp"
 #include "cloudfall_core/run_log.hpp"
 #include "cloudfall_core/simulation.hpp"
+#include "../parallel/rebalance.hpp"
 #include "output_folder.hpp"
 #include "sink_table.hpp"
 #include "time_bins.hpp"
@@ -79,8 +80,9 @@ class RunLoop {
   int checkpoint_index_ = 0;
   double next_snap_ = 0;
   bool wrote_last_ = true;
-  bool folder_ready_ = false;
-  MetricHandle comm_metric_;  // mpi.comm_seconds (several ranks)  // this run's folder exists (made by rank 0)
+  bool folder_ready_ = false;  // this run's folder exists (made by rank 0)
+  MetricHandle comm_metric_;  // mpi.comm_seconds (several ranks)
+  MetricHandle imbalance_metric_;  // mpi.imbalance (several ranks)
   double e0_ = 0;
   double wall_offset_ = 0;  // wall time of the run before this process (resumed runs)
   // This process's.
@@ -91,6 +93,7 @@ class RunLoop {
   std::chrono::steady_clock::time_point t0_;
   // Individual time steps.
   bool individual_ = false;
+  Rebalancer rebalancer_;  // several ranks, global steps
   TimeBins bins_;
   std::vector<double> limits_[particle_type_count];
   StatsWriter timebins_;
