@@ -1,11 +1,12 @@
 """Runs under mpirun (issue 14, docs/mpi.md): an N-body run on 1, 2 and 3 ranks gives the same particles
 bit for bit, the paper's 4k cooling disk (SPH, multigrid, molecular EOS, H2 + CO cooling, the
 diagnostics) the same to round-off, and so do the Evrard collapse and two runs with sinks (a
-collapse with direct gravity, the Boss-Bodenheimer cloud with the tree), with the same IDs, unique,
-in every snapshot; a rank that fails stops every rank with its message; a run
-with a module that is not distributed, or individual steps, is refused on several ranks with a message
-and no output; a checkpoint of 2 ranks resumes on 3 and on 1 bit-identically to the run left alone, and
-so does a 2-rank run stopped by SIGTERM.
+collapse with direct gravity, the Boss-Bodenheimer cloud with the tree), with global and with
+individual time steps, with the same IDs, unique, in every snapshot, and with the particles
+rebalanced between the ranks; a rank that fails stops every rank with its message; a run with a
+module that is not distributed is refused on several ranks with a message and no output; a
+checkpoint of 2 ranks resumes on 3 and on 1 bit-identically to the run left alone, and so does a
+2-rank run stopped by SIGTERM.
 
 usage: mpi_runs.py CLOUDFALL MPIRUN SOURCE_DIR FIXTURES WORK_DIR
 """
@@ -93,6 +94,15 @@ bb_sinks = write(os.path.join(work, "boss_bodenheimer_sinks.yaml"), "".join(
     "initial_conditions: {plugin: snapshot, file: %s}\n" % os.path.join(prelude, "snapshot_0001.h5")
     if l.startswith("initial_conditions:") else l for l in lines))
 CASES.append((bb_sinks, [], 0.0))
+# Individual time steps (docs/mpi.md §3): the next sub-step is the earliest end of any rank's
+# steps, the halo's particles are predicted by their owners, the limiter's wake-ups go back to the
+# owners, and the replicated sinks keep the same bins on every rank: bit for bit again, with global
+# h (the disk: multigrid, cooling) and with adaptive h (the Boss-Bodenheimer continuation).
+INDIVIDUAL = ["--set", "run.timesteps=individual"]
+CASES += [("paper/maclaurin_cooling_4k.yaml", ["--set", "run.end_time=0.3", "--set", "output.snapshot_interval=0.1"]
+           + INDIVIDUAL, 0.0, "maclaurin_cooling_4k_individual"),
+          ("tests/sink_collapse.yaml", INDIVIDUAL, 1e-12, "sink_collapse_individual"),
+          (bb_sinks, INDIVIDUAL, 0.0, "boss_bodenheimer_sinks_individual")]
 
 def compare(name, ranks, one, out, tol):
     """The run in `out` (on `ranks` ranks) against the 1-rank run in `one`: the same snapshots, every
@@ -133,6 +143,11 @@ def compare(name, ranks, one, out, tol):
             e = max(abs(float(r[col]) - float(q[col])) / max(abs(float(q[col])), 1e-300) for r, q in zip(rows, ref_rows))
             check(e <= max(tol, 1e-12), "%s, %d ranks: %s within %g of the 1-rank run (worst %.2g)"
                   % (name, ranks, what, max(tol, 1e-12), e))
+    if os.path.exists(os.path.join(one, "timebins.csv")):  # the bins' occupancy summed over the ranks
+        with open(os.path.join(one, "timebins.csv")) as f1, open(os.path.join(out, "timebins.csv")) as fk:
+            t1, tk = f1.read(), fk.read()
+        check(t1 == tk if tol == 0 else t1.count("\n") == tk.count("\n"),
+              "%s, %d ranks: timebins.csv %s the 1-rank run's" % (name, ranks, "is" if tol == 0 else "has the rows of"))
     if os.path.exists(os.path.join(one, "sinks.csv")):  # rank 0's, the sinks being the same on every rank
         with open(os.path.join(one, "sinks.csv")) as f1, open(os.path.join(out, "sinks.csv")) as fk:
             s1, sk = f1.read().splitlines(), fk.read().splitlines()
@@ -147,9 +162,10 @@ def compare(name, ranks, one, out, tol):
 
 
 config = None
-for case, extra, tol in CASES:
+for entry in CASES:
+    case, extra, tol = entry[:3]
     config = os.path.join(source, "configs", case)
-    name = os.path.basename(case).replace(".yaml", "")
+    name = entry[3] if len(entry) > 3 else os.path.basename(case).replace(".yaml", "")
     one = os.path.join(work, name + "_ranks1")
     status, text = run(cloudfall, "run", config, "--output", one, "-q", *extra, env=env)
     check(status in (0, 4), "%s, 1 rank: runs" % name)
@@ -210,11 +226,6 @@ status, text = mpi(3, "run", os.path.join(source, "configs", "tests", "freefall_
                    "--set", "initial_conditions.particles=4")
 check(status == 1 and "too few for 3 ranks" in text and not os.path.exists(out),
       "fewer than 2 particles per rank: refused, no output (exit %d)" % status)
-out = os.path.join(work, "individual")
-status, text = mpi(2, "run", os.path.join(source, "configs", "tests", "freefall_mpi.yaml"), "--output", out, "-q",
-                   "--set", "run.timesteps=individual")
-check(status == 1 and "run.timesteps" in text, "individual steps: refused on several ranks (exit %d)" % status)
-check(not os.path.exists(out), "individual steps: no output folder")
 
 # 4. A checkpoint of 2 ranks resumed on 3 ranks, and on 1: the same snapshots, bit for bit, as the
 # run left alone (the modules' per-particle records follow their particles, docs/mpi.md §4).
@@ -264,6 +275,28 @@ for snap in snaps if identical else []:
 with open(os.path.join(bb_alone, "sinks.csv")) as f1, open(os.path.join(out, "sinks.csv")) as f2:
     identical = identical and f1.read() == f2.read()
 check(identical, "sinks: resumed on 3 ranks, every snapshot and sinks.csv bit-identical to the 1-rank run")
+
+# And with individual time steps: stopped on 2 ranks at step 20 (a full synchronisation, after the
+# sink formed), resumed on 3.
+bb_alone = os.path.join(work, "boss_bodenheimer_sinks_individual_ranks1")
+out = os.path.join(work, "resume_individual_on_3")
+status, text = mpi(2, "run", bb_sinks, "--output", out, "-q", "--set", "run.max_steps=20", *INDIVIDUAL)
+check(status == 4, "individual steps, 2 ranks: stopped at run.max_steps with a checkpoint (exit %d)" % status)
+status, text = mpi(3, "resume", out, "-q", "--set", "run.max_steps=100000")
+check(status == 0, "individual steps: the 2-rank checkpoint resumed on 3 ranks (exit %d)" % status)
+identical = status == 0
+for snap in sorted(f for f in os.listdir(bb_alone) if f.startswith("snapshot_") and f.endswith(".h5")):
+    if not identical or not os.path.exists(os.path.join(out, snap)):
+        identical = False
+        break
+    a, _ = snapshot_fields(os.path.join(bb_alone, snap))
+    b, _ = snapshot_fields(os.path.join(out, snap))
+    identical = set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a)
+for table in ("sinks.csv", "timebins.csv"):
+    with open(os.path.join(bb_alone, table)) as f1, open(os.path.join(out, table)) as f2:
+        identical = identical and f1.read() == f2.read()
+check(identical, "individual steps: resumed on 3 ranks, every snapshot, sinks.csv and timebins.csv bit-identical "
+      "to the 1-rank run")
 
 # 5. SIGTERM to mpirun reaches every rank: they stop after the same step, write one checkpoint
 # together and exit 128 + 15; resumed on 2 ranks the run ends bit-identical to the run left alone.

@@ -20,9 +20,6 @@ void check_distributed_support(const ModuleSet& modules, const RunConfig& config
                       (refused.find(',') == std::string::npos ? " does" : " do") +
                       " not support distributed runs yet; run it without mpirun (one process, OpenMP threads), "
                       "or choose modules that do (docs/mpi.md lists them)");
-  if (config.run.get<std::string>("timesteps") == "individual")
-    config.run.error("timesteps", "individual time steps do not run on several ranks yet (this run is on " + ranks +
-                                      "); use run.timesteps: global, or run without mpirun (docs/mpi.md)");
 }
 
 }  // namespace cloudfall::core

@@ -8,8 +8,8 @@
 namespace cloudfall::core {
 
 // On more than one rank: every module other than the initial conditions must support distributed
-// runs (Module::supports_distributed), and run.timesteps must be global; throws ConfigError naming
-// each module that cannot, otherwise nothing.
+// runs (Module::supports_distributed); throws ConfigError naming each module that cannot, otherwise
+// nothing.
 void check_distributed_support(const ModuleSet& modules, const RunConfig& config);
 
 }  // namespace cloudfall::core

@@ -150,6 +150,21 @@ void GasHalo::fetch(const double* local, double* halo, int components) const {
                 rc.data(), rd.data(), MPI_DOUBLE, MPI_COMM_WORLD);
 }
 
+void GasHalo::return_max(const double* halo, double* local) const {
+  if (!world().distributed()) return;
+  const CommTimer timer;
+  std::vector<double> back(send_index_.size());
+  const std::vector<int> sd = displacements(send_counts_, 1), rd = displacements(recv_counts_, 1);
+  double dummy = 0;
+  // The reverse of fetch: what this rank received goes back to its owners.
+  MPI_Alltoallv(received_ ? halo : &dummy, recv_counts_.data(), rd.data(), MPI_DOUBLE, back.empty() ? &dummy : back.data(),
+                send_counts_.data(), sd.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  for (std::size_t k = 0; k < send_index_.size(); ++k) {
+    double& v = local[send_index_[k]];
+    v = std::max(v, back[k]);
+  }
+}
+
 void GasHalo::fetch(const std::int64_t* local, std::int64_t* halo) const {
   if (!world().distributed()) return;
   const CommTimer timer;

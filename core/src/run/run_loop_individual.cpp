@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cloudfall/comm.hpp"
 #include "format_number.hpp"
 #include "cloudfall_core/state_control.hpp"
 #include "core_driver.hpp"
@@ -42,6 +43,9 @@ void RunLoop::check_individual() {
     log_.warn(cfg.file + ": run.timesteps: individual with neither run.dt_max nor output.snapshot_interval: the whole "
               "run is one cycle, so stats.csv gets its rows, and a signal its checkpoint, only at the end; set "
               "run.dt_max to the interval at which every particle should be synchronised");
+  if (world().distributed() && cfg.run.get<double>("rebalance") > 0)
+    log_.info("run.rebalance: with individual time steps the particles stay on the ranks of the initial cut "
+              "(rebalancing runs with global steps only, docs/mpi.md section 2)");
   for (const auto& lm : ms_.modules)
     if (needs_individual_support(lm) && !lm.get()->supports_individual_steps())
       throw ConfigError(cfg.file + ": run.timesteps: individual: " + lm.role + " plugin '" + lm.name() +
@@ -127,7 +131,11 @@ void RunLoop::init_bins() {
 // (the particle counts may change: every particle is between steps), the cycle's length, every
 // particle's bin.
 void RunLoop::begin_cycle() {
-  if (SinkStage(ms_).run(*s_)) init_bins();
+  bool changed = SinkStage(ms_).run(*s_);
+  // Every rank starts its bins again when any rank's particles changed, as one rank does for all
+  // (the replicated sinks' steps stay the same on every rank).
+  if (world().distributed()) changed = world().max(changed ? 1LL : 0LL) != 0;
+  if (changed) init_bins();
   const double d = cycle_length();
   if (!std::isfinite(d))
     throw ConfigError(run_.config.file + ": run.dt_max: no module limits the time step; set run.dt_max (code units)");
@@ -148,7 +156,9 @@ void RunLoop::run_cycle() {
   while (!bins_.at_cycle_end()) {
     StateControl::set_active(s, bins_.starting_view());
     stage(name, "open_steps", s, [&] { integrator_->open_steps(s, driver); });
-    const std::int64_t next = bins_.next_end();
+    // The earliest end of any rank's step: every rank's clock moves together (docs/mpi.md §3).
+    const std::int64_t next = world().distributed() ? -world().max(-static_cast<long long>(bins_.next_end()))
+                                                    : bins_.next_end();
     const double dt = static_cast<double>(next - bins_.now()) * bins_.tick();
     StateControl::set_dt(s, dt);
     stage(name, "drift", s, [&] { integrator_->drift(s, driver, dt); });
@@ -159,8 +169,9 @@ void RunLoop::run_cycle() {
     driver.evaluate(s);
     stage(name, "close_steps", s, [&] { integrator_->close_steps(s, driver); });
     require_finite(s, name, "close_steps");
-    std::size_t active = 0;
-    for (const auto& t : view.type) active += t.count;
+    std::size_t active = 0;  // this rank's own (a replicated type's on rank 0), as total
+    for (ParticleType t : all_particle_types)
+      if (world().owns(t)) active += view.of(t).count;
     if (view.all()) active = total;
     bins_.count_substep(active);
     last_active_fraction_ = static_cast<double>(bins_.updates()) /
@@ -194,18 +205,23 @@ void RunLoop::run_cycle() {
 // The statistics of the cycle just ended, into the metrics and timebins.csv.
 void RunLoop::record_cycle() {
   State& s = *s_;
-  const double total = static_cast<double>(bins_.total());
+  const Comm& w = world();  // the counts over every rank (the sub-steps are the same on each)
+  const double total = static_cast<double>(w.sum(static_cast<long long>(bins_.total())));
+  const long long updates = w.sum(bins_.updates());
+  const long long woken = w.sum(static_cast<long long>(woken_));
+  max_bin_ = static_cast<int>(w.max(static_cast<long long>(max_bin_)));
+  std::vector<long long> occupancy = bins_.occupancy();
+  for (long long& c : occupancy) c = w.sum(c);
   s.set_metric(metrics_.substeps, static_cast<double>(bins_.substeps()));
-  s.set_metric(metrics_.updates, static_cast<double>(bins_.updates()));
+  s.set_metric(metrics_.updates, static_cast<double>(updates));
   s.set_metric(metrics_.active,
-               bins_.substeps() > 0 ? static_cast<double>(bins_.updates()) / (total * static_cast<double>(bins_.substeps())) : 1.0);
-  s.set_metric(metrics_.woken, static_cast<double>(woken_));
+               bins_.substeps() > 0 ? static_cast<double>(updates) / (total * static_cast<double>(bins_.substeps())) : 1.0);
+  s.set_metric(metrics_.woken, static_cast<double>(woken));
   s.set_metric(metrics_.max_bin, max_bin_);
   s.set_metric(metrics_.cycle, bins_.cycle());
   std::string row = std::to_string(s.step()) + "," + fmt("%.17g", s.time()) + "," + fmt("%.17g", bins_.cycle()) + "," +
-                    std::to_string(bins_.substeps()) + "," + std::to_string(bins_.updates()) + "," +
-                    std::to_string(woken_);
-  for (long long c : bins_.occupancy()) row += "," + std::to_string(c);
+                    std::to_string(bins_.substeps()) + "," + std::to_string(updates) + "," + std::to_string(woken);
+  for (long long c : occupancy) row += "," + std::to_string(c);
   timebins_.write_row(row + "\n");
   bins_.reset_counts();
   woken_ = 0;
@@ -246,14 +262,17 @@ int RunLoop::loop_individual() {
     }
     if (s.time() < end * (1 - 1e-12)) begin_cycle();
     progress(wrote_last_);
-    if (const int sig = RunSignals::pending()) {
+    // A signal reaches every rank, not necessarily in the same cycle: the largest pending one decides.
+    if (const int sig = static_cast<int>(world().max(static_cast<long long>(RunSignals::pending())))) {
       write_checkpoint();
       log_.info(std::string(RunSignals::name(sig)) + " received: stopped at the full synchronisation after step " +
                 std::to_string(s.step()) + " at t = " + fmt("%.6g", s.time()) + "; checkpoint " +
                 checkpoint_name(checkpoint_index_) + " written; continue with: cloudfall resume " + dir_.string());
       return 128 + sig;
     }
-    if (checkpoint_every > 0 && wall() - last_checkpoint_wall_ >= checkpoint_every) write_checkpoint();
+    bool due = checkpoint_every > 0 && wall() - last_checkpoint_wall_ >= checkpoint_every;
+    if (world().distributed()) due = world().broadcast(due ? 1LL : 0LL) != 0;  // rank 0's clock decides
+    if (due) write_checkpoint();
   }
   return finish_run(cycles % log_every != 0);
 }

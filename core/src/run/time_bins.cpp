@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cloudfall/comm.hpp"
 #include "core_driver.hpp"
 
 namespace cloudfall::core {
@@ -45,7 +46,8 @@ void TimeBins::begin_cycle(double length) {
 
 std::size_t TimeBins::total() const {
   std::size_t n = 0;
-  for (const Type& d : type_) n += d.bin.size();
+  for (ParticleType t : all_particle_types)
+    if (world().owns(t)) n += type_[static_cast<int>(t)].bin.size();
   return n;
 }
 
@@ -182,8 +184,9 @@ int TimeBins::highest_bin() const {
 
 std::vector<long long> TimeBins::occupancy() const {
   std::vector<long long> n(static_cast<std::size_t>(max_bins_) + 1, 0);
-  for (const Type& d : type_)
-    for (std::int8_t b : d.bin) ++n[static_cast<std::size_t>(b)];
+  for (ParticleType t : all_particle_types)
+    if (world().owns(t))
+      for (std::int8_t b : type_[static_cast<int>(t)].bin) ++n[static_cast<std::size_t>(b)];
   return n;
 }
 

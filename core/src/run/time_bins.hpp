@@ -80,7 +80,8 @@ class CLOUDFALL_API TimeBins {
   // that a cycle of another length, after a resume that changed run.end_time, keeps the steps.)
   void load(const Particles& p);
 
-  // Statistics: particles per bin now (index = bin), and over the cycle so far.
+  // Statistics: particles per bin now (index = bin), and over the cycle so far. On several ranks,
+  // this rank's own (a replicated type's on rank 0 only, Comm::owns); the caller sums them.
   std::vector<long long> occupancy() const;
   int highest_bin() const;  // the largest bin any particle is in
   long long substeps() const { return substeps_; }

@@ -65,6 +65,20 @@ void AllMassive::gather(const Particles& p, const MassiveParticles& local, const
   for (std::uint32_t r : rows) mask[r] = 1;
 }
 
+void AllMassive::active_rows(const std::uint8_t* active, std::vector<std::uint8_t>& mask_out,
+                             std::vector<std::uint32_t>& rows_out) const {
+  if (!active) {
+    mask_out = mask;
+    rows_out = sorted_rows;
+    return;
+  }
+  mask_out.assign(n, 0);
+  rows_out.clear();
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (active[k]) mask_out[rows[k]] = 1, rows_out.push_back(rows[k]);
+  std::sort(rows_out.begin(), rows_out.end());
+}
+
 std::vector<double> AllMassive::gather_values(const double* local) const {
   std::vector<double> mine(contributed_.size());
   for (std::size_t j = 0; j < contributed_.size(); ++j) mine[j] = local[contributed_[j]];

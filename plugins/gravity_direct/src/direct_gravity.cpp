@@ -98,7 +98,7 @@ void DirectGravity::accelerations(State& s) {
   const auto t0 = std::chrono::steady_clock::now();
   if (world().distributed()) {
     all_.gather(p, massive_, in.mode == SofteningMode::SmoothingLength ? eps_.data() : nullptr);
-    direct_gravity::direct_sum_distributed(in, all_, gx_.data(), gy_.data(), gz_.data(), phi_.data());
+    direct_gravity::direct_sum_distributed(in, all_, active_.mask(), gx_.data(), gy_.data(), gz_.data(), phi_.data());
   } else
     direct_gravity::direct_sum(in, gx_.data(), gy_.data(), gz_.data(), phi_.data());
   const auto t1 = std::chrono::steady_clock::now();

@@ -7,13 +7,16 @@
 
 #include <cloudfall/all_massive.hpp>
 
+#include <cstdint>
+
 #include "direct_sum.hpp"
 
 namespace cloudfall::direct_gravity {
 
 // local: this rank's sources (eps only in SmoothingLength mode); all: AllMassive gathered with
-// eps as the length. Writes gx, gy, gz, phi for this rank's particles.
-void direct_sum_distributed(const DirectSumInput& local, const AllMassive& all, double* gx, double* gy, double* gz,
-                            double* phi);
+// eps as the length; active: this rank's particles to compute for (massive order; null: all).
+// Writes gx, gy, gz, phi for those of this rank's particles.
+void direct_sum_distributed(const DirectSumInput& local, const AllMassive& all, const std::uint8_t* active,
+                            double* gx, double* gy, double* gz, double* phi);
 
 }  // namespace cloudfall::direct_gravity

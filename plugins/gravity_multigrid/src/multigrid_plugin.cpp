@@ -219,51 +219,69 @@ void MultigridGravityModule::solve_all(State& s) {
     dt_limit_ = steps_.dt_limit(dt_accuracy_);
 }
 
-// Several ranks (docs/mpi.md §3): the solve of solve_all on every rank's particles, gathered in the
-// one-rank order, so that the grid, its box and every particle's field are those of a one-rank run;
-// each rank interpolates to its own particles only (the mask; the replicated sinks on every rank)
-// and keeps their field.
+// Several ranks (docs/mpi.md §3): the solve of a one-rank run on every rank's particles, gathered in
+// its order, so that the grid, its box and every particle's field are those of that run; each rank
+// interpolates to its own (active) particles only (the mask; the replicated sinks on every rank, which
+// in the gathered order lie together as on one rank) and keeps their field.
 void MultigridGravityModule::solve_distributed(State& s) {
   Particles& p = s.particles;
-  if (!active_.all()) throw Error("gravity multigrid: individual time steps do not run on several ranks yet");
   const std::size_t n = massive_.n;
   all_.gather(p, massive_, massive_.h);
-  for (auto* v : {&all_gx_, &all_gy_, &all_gz_, &all_phi_}) v->assign(all_.n, 0.0);
-  last_ = gravity_.compute(all_.n, all_.x.data(), all_.y.data(), all_.z.data(), all_.m.data(), all_.length.data(),
-                           1.0 /* G, code units */, all_gx_.data(), all_gy_.data(), all_gz_.data(), all_phi_.data(),
-                           all_.mask.data());
+  all_.active_rows(active_.mask(), all_mask_, all_rows_);
+  for (auto* v : {&all_gx_, &all_gy_, &all_gz_, &all_phi_, &all_eps_}) v->assign(all_.n, 0.0);
+  const Source all{all_.n, all_.x.data(), all_.y.data(), all_.z.data(), all_.m.data(), all_.length.data(),
+                   all_mask_.data()};
+  const std::size_t ns = p.sinks().size();
+  if (ns == 0) {
+    last_ = gravity_.compute(all.n, all.x, all.y, all.z, all.m, all.h, 1.0 /* G, code units */, all_gx_.data(),
+                             all_gy_.data(), all_gz_.data(), all_phi_.data(), all.mask);
+  } else {
+    const std::size_t k0 = gravity_active::massive_offsets(p)[static_cast<std::size_t>(ParticleType::Sink)];
+    const auto before = static_cast<std::size_t>(world().sum(static_cast<long long>(k0)));  // the types before the sinks
+    field_with_sinks(s, all, before, before + ns, k0, all_gx_.data(), all_gy_.data(), all_gz_.data(), all_phi_.data(),
+                     all_eps_.data());
+  }
   all_.pick(all_gx_.data(), gx_.data());
   all_.pick(all_gy_.data(), gy_.data());
   all_.pick(all_gz_.data(), gz_.data());
-  all_.pick(all_phi_.data(), massive_.phi);
-  double *ax = massive_.ax, *ay = massive_.ay, *az = massive_.az;
-  for (std::size_t i = 0; i < n; ++i) {
-    ax[i] += gx_[i];
-    ay[i] += gy_[i];
-    az[i] += gz_[i];
-  }
-  massive_.scatter(p);
-  steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), nullptr, last_.H);
-  dt_limit_ = world().min(
-      gravity_time_step(dt_accuracy_, max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(), nullptr, last_.H)));
+  phi_.resize(n);
+  all_.pick(all_phi_.data(), phi_.data());
+  eps_.resize(n);
+  if (ns == 0) std::fill(eps_.begin(), eps_.end(), last_.H);
+  else all_.pick(all_eps_.data(), eps_.data());
+  finish_solve(s);
 }
 
 // The grid holds every massive particle but the sinks (massive order: the types before the sinks,
 // then those after them); the sinks are coupled to it and to each other directly.
 void MultigridGravityModule::solve_with_sinks(State& s) {
-  Particles& p = s.particles;
   const std::size_t n = massive_.n;
-  const std::size_t k0 = gravity_active::massive_offsets(p)[static_cast<std::size_t>(ParticleType::Sink)];
-  const std::size_t ns = p.sinks().size(), k1 = k0 + ns, ng = n - ns;
+  const std::size_t k0 = gravity_active::massive_offsets(s.particles)[static_cast<std::size_t>(ParticleType::Sink)];
+  phi_.resize(n);
+  eps_.resize(n);
+  const Source mine{n, massive_.x, massive_.y, massive_.z, massive_.m, massive_.h, active_.mask()};
+  field_with_sinks(s, mine, k0, k0 + s.particles.sinks().size(), k0, gx_.data(), gy_.data(), gz_.data(), phi_.data(),
+                   eps_.data());
+  finish_solve(s);
+}
+
+// The field of src's particles, [k0, k1) the sinks: the others on the grid, the sinks coupled to it
+// and to each other directly; g, phi and each entry's time-step length (H on the grid, the sink's
+// own length) for src's active entries. local_k0: where the sinks start in this rank's massive order.
+void MultigridGravityModule::field_with_sinks(State& s, const Source& src, std::size_t k0, std::size_t k1,
+                                              std::size_t local_k0, double* gx, double* gy, double* gz, double* phi,
+                                              double* eps) {
+  const std::size_t n = src.n;
+  const std::size_t ns = k1 - k0, ng = n - ns;
   for (auto* v : {&grid_x_, &grid_y_, &grid_z_, &grid_m_, &grid_h_, &grid_gx_, &grid_gy_, &grid_gz_, &grid_phi_})
     v->resize(ng);
-  const std::uint8_t* mask = active_.mask();
+  const std::uint8_t* mask = src.mask;
   if (mask) grid_active_.resize(ng);
   for (std::size_t k = 0, i = 0; k < n; ++k) {
     if (k == k0) k = k1;
     if (k == n) break;
-    grid_x_[i] = massive_.x[k], grid_y_[i] = massive_.y[k], grid_z_[i] = massive_.z[k];
-    grid_m_[i] = massive_.m[k], grid_h_[i] = massive_.h[k];
+    grid_x_[i] = src.x[k], grid_y_[i] = src.y[k], grid_z_[i] = src.z[k];
+    grid_m_[i] = src.m[k], grid_h_[i] = src.h[k];
     if (mask) grid_active_[i] = mask[k];
     ++i;
   }
@@ -275,18 +293,19 @@ void MultigridGravityModule::solve_with_sinks(State& s) {
     last_ = mg::SolveStats{};
     last_.converged = true;
   }
-  // The sinks' softening lengths: their own h (h = 0: the cell width H of this solve).
+  // The sinks' softening lengths: their own h (h = 0: the cell width H of this solve), from this
+  // rank's copy of the sinks (every rank holds them all).
   sink_eps_.resize(ns);
   const gravity_active::TypeSoftening lengths =
-      gravity_active::type_softening(massive_, k0, k1, last_.H, "multigrid", sink_eps_.data());
+      gravity_active::type_softening(massive_, local_k0, local_k0 + ns, last_.H, "multigrid", sink_eps_.data());
   if (lengths.defaulted && !warned_defaulted_ && s.log) {
-    s.log->warn(gravity_active::defaulted_softening_message(massive_, k0, k1, "multigrid",
+    s.log->warn(gravity_active::defaulted_softening_message(massive_, local_k0, local_k0 + ns, "multigrid",
                                                             "the fine cell width H of each solve"));
     warned_defaulted_ = true;
   }
   for (auto* v : {&sink_gx_, &sink_gy_, &sink_gz_, &sink_phi_}) v->resize(ns);
   const mg::PointMasses grid{grid_x_.data(), grid_y_.data(), grid_z_.data(), grid_m_.data(), ng};
-  const mg::PointMasses sinks{massive_.x + k0, massive_.y + k0, massive_.z + k0, massive_.m + k0, ns};
+  const mg::PointMasses sinks{src.x + k0, src.y + k0, src.z + k0, src.m + k0, ns};
   const auto t0 = std::chrono::steady_clock::now();
   sink_coupling_.compute(grid, sinks, sink_eps_.data(), 1.0 /* G */, grid_gx_.data(), grid_gy_.data(),
                          grid_gz_.data(), grid_phi_.data(), sink_gx_.data(), sink_gy_.data(), sink_gz_.data(),
@@ -295,25 +314,30 @@ void MultigridGravityModule::solve_with_sinks(State& s) {
   const double t_sinks = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   last_.t_direct += t_sinks;
   last_.t_total += t_sinks;
-  // Back in massive order; ε of the time step: H on the grid, the sink's own length for a sink.
-  phi_.resize(n);
-  eps_.resize(n);
+  // Back in src's order; ε of the time step: H on the grid, the sink's own length for a sink.
   for (std::size_t k = 0; k < n; ++k) {
     const bool sink = k >= k0 && k < k1;
     const std::size_t i = sink ? k - k0 : (k < k0 ? k : k - ns);
-    gx_[k] = sink ? sink_gx_[i] : grid_gx_[i];
-    gy_[k] = sink ? sink_gy_[i] : grid_gy_[i];
-    gz_[k] = sink ? sink_gz_[i] : grid_gz_[i];
-    phi_[k] = sink ? sink_phi_[i] : grid_phi_[i];
-    eps_[k] = sink ? sink_eps_[i] : last_.H;
+    gx[k] = sink ? sink_gx_[i] : grid_gx_[i];
+    gy[k] = sink ? sink_gy_[i] : grid_gy_[i];
+    gz[k] = sink ? sink_gz_[i] : grid_gz_[i];
+    phi[k] = sink ? sink_phi_[i] : grid_phi_[i];
+    eps[k] = sink ? sink_eps_[i] : last_.H;
   }
-  active_.add_gravity(massive_, p, gx_.data(), gy_.data(), gz_.data(), phi_.data());
+}
+
+// After a solve with the sinks or on several ranks: g, phi and each particle's time-step length in
+// gx_, gy_, gz_, phi_, eps_ (this rank's massive order) into the active particles, and the step.
+void MultigridGravityModule::finish_solve(State& s) {
+  const std::size_t n = massive_.n;
+  active_.add_gravity(massive_, s.particles, gx_.data(), gy_.data(), gz_.data(), phi_.data());
   steps_.record(s, active_, gx_.data(), gy_.data(), gz_.data(), eps_.data(), last_.H);
   if (active_.all())
     dt_limit_ = gravity_time_step(dt_accuracy_,
                                   max_acceleration_over_softening(n, gx_.data(), gy_.data(), gz_.data(), eps_.data(), 0));
   else
     dt_limit_ = steps_.dt_limit(dt_accuracy_);
+  dt_limit_ = world().min(dt_limit_);  // over every rank's particles
 }
 
 void MultigridGravityModule::report(State& s) {

@@ -34,7 +34,7 @@ class MultigridGravityModule final : public Gravity {
   // active particles get a and phi interpolated.
   bool supports_individual_steps() const override { return true; }
   // On several ranks every rank solves on every rank's particles (AllMassive, in the one-rank order:
-  // the same grid, bit for bit) and keeps its own particles' field; sinks not yet (docs/mpi.md).
+  // the same grid, bit for bit) and keeps its own particles' field, the sinks' on every rank.
   bool supports_distributed() const override { return true; }
   // Individual steps' per-particle criteria follow the sinks role's removals (gravity_active.hpp).
   void particles_removed(State& s, ParticleType t, const std::vector<std::size_t>& kept) override {
@@ -53,6 +53,14 @@ class MultigridGravityModule final : public Gravity {
   void solve_all(State& s);
   void solve_distributed(State& s);
   void solve_with_sinks(State& s);
+  struct Source {  // massive particles (this rank's, or every rank's gathered)
+    std::size_t n;
+    const double *x, *y, *z, *m, *h;
+    const std::uint8_t* mask;  // the active ones (null: all)
+  };
+  void field_with_sinks(State& s, const Source& src, std::size_t k0, std::size_t k1, std::size_t local_k0, double* gx,
+                        double* gy, double* gz, double* phi, double* eps);
+  void finish_solve(State& s);
   void report(State& s);
   mg::MultigridGravity gravity_;
   double dt_accuracy_;  // η of the time step (2 η H / |g_i|)^½; 0: no limit
@@ -71,7 +79,9 @@ class MultigridGravityModule final : public Gravity {
   double sum_work_ = 0, sum_time_ = 0, sum_cycles_ = 0;
   MassiveParticles massive_;
   AllMassive all_;  // several ranks: every rank's particles
-  std::vector<double> all_gx_, all_gy_, all_gz_, all_phi_;
+  std::vector<double> all_gx_, all_gy_, all_gz_, all_phi_, all_eps_;
+  std::vector<std::uint8_t> all_mask_;  // this rank's active particles' gathered places
+  std::vector<std::uint32_t> all_rows_;
   gravity_active::ActiveMassive active_;
   gravity_active::GravitySteps steps_;
   struct Metrics {

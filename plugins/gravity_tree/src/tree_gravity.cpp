@@ -172,9 +172,10 @@ void TreeGravity::accelerations(State& s) {
 void TreeGravity::walk_distributed(State& s, const tree_gravity::Sources& local, tree_gravity::WalkOptions& opt,
                                    bool adaptive) {
   Particles& p = s.particles;
-  if (!active_.all()) throw Error("gravity tree: individual time steps do not run on several ranks yet");
   const std::size_t n = massive_.n;
   all_.gather(p, massive_, local.eps);
+  // Individual time steps: the walk for this rank's active particles only (as on one rank).
+  all_.active_rows(active_.mask(), active_mask_, active_rows_);
   tree_gravity::Sources g = local;
   g.x = all_.x.data(), g.y = all_.y.data(), g.z = all_.z.data(), g.m = all_.m.data();
   g.n = all_.n;
@@ -193,19 +194,22 @@ void TreeGravity::walk_distributed(State& s, const tree_gravity::Sources& local,
     // its own particles' only: those first (terms_only), gathered, then the walk with every one current.
     tree_gravity::WalkOptions terms = opt;
     terms.terms_only = true;
-    solver_.compute(g, terms, all_gx_.data(), all_gy_.data(), all_gz_.data(), all_phi_.data(), all_.mask.data());
+    solver_.compute(g, terms, all_gx_.data(), all_gy_.data(), all_gz_.data(), all_phi_.data(), active_mask_.data());
     std::vector<double> mine(n);
     all_.pick(solver_.zeta_over_omega().data(), mine.data());
     solver_.restore_zeta_over_omega(all_.gather_values(mine.data()));
   }
-  solver_.compute(g, opt, all_gx_.data(), all_gy_.data(), all_gz_.data(), all_phi_.data(), all_.mask.data());
+  solver_.compute(g, opt, all_gx_.data(), all_gy_.data(), all_gz_.data(), all_phi_.data(), active_mask_.data());
   all_.pick(all_gx_.data(), gx_.data());
   all_.pick(all_gy_.data(), gy_.data());
   all_.pick(all_gz_.data(), gz_.data());
   all_.pick(all_phi_.data(), phi_.data());
-  if (relative_) {
+  if (relative_) {  // |a| of the active particles; the others keep their last (after a change of the count: refreshed)
+    const bool keep = !active_.all() && a_old_.size() == all_.n;
+    const std::uint8_t* mask = active_.mask();
     std::vector<double> mag(n);
-    for (std::size_t i = 0; i < n; ++i) mag[i] = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      mag[i] = keep && !mask[i] ? a_old_[all_.rows[i]] : std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]);
     a_old_ = all_.gather_values(mag.data());
   }
 }

@@ -54,6 +54,8 @@ class TreeGravity final : public Gravity {
   MassiveParticles massive_;
   AllMassive all_;  // several ranks: every rank's particles, in the one-rank order
   std::vector<double> all_gx_, all_gy_, all_gz_, all_phi_, all_rho_;
+  std::vector<std::uint8_t> active_mask_;  // several ranks: this rank's active particles' gathered places
+  std::vector<std::uint32_t> active_rows_;
   void walk_distributed(State& s, const tree_gravity::Sources& local, tree_gravity::WalkOptions& opt, bool adaptive);
   gravity_active::ActiveMassive active_;
   gravity_active::GravitySteps steps_;

@@ -75,7 +75,7 @@ void Solver::density(State& s) {
   const Particles& p = s.particles;
   if (p.size() == 0) return;
   individual_ = active_of(s).individual;
-  if (individual_) predict_inactive(s);
+  if (individual_ && !external_prediction_) predict_inactive(s);
   if (settings_.smoothing == Smoothing::Global)
     global_density(s);
   else

@@ -74,29 +74,59 @@ void DistributedSph::build_extended(const State& s, double radius) {
   }
   ext_.units = s.units;
   ext_.log = s.log;
-  set_active();
+  set_active(s.active());
 }
 
-void DistributedSph::set_active() {
+// This rank's particles that the core made active (all of them with global steps), in the
+// extended set; with individual steps their bins, and the extended set's wake-ups.
+void DistributedSph::set_active(const ActiveSet& core) {
   const std::size_t ne = ext_.particles.size();
   active_mask_.assign(ne, 0);
-  for (std::uint32_t q : ext_of_local_) active_mask_[q] = 1;
+  for (std::size_t i = 0; i < ext_of_local_.size(); ++i)
+    if (core.gas_active(i)) active_mask_[ext_of_local_[i]] = 1;
   active_index_.clear();
   for (std::size_t q = 0; q < ne; ++q)
     if (active_mask_[q]) active_index_.push_back(static_cast<std::uint32_t>(q));
   active_ = ActiveSet{};
   active_.everyone = false;
-  active_.individual = false;
+  active_.individual = core.individual;
   ActiveSet::Type& g = active_.type[0];
   g.index = active_index_.data();
   g.count = active_index_.size();
   g.mask = active_mask_.data();
+  if (core.individual) {
+    const std::int8_t* bin = core.of(ParticleType::Gas).bin;
+    bin_ext_.assign(ne, 0);
+    if (bin)
+      for (std::size_t i = 0; i < ext_of_local_.size(); ++i) bin_ext_[ext_of_local_[i]] = bin[i];
+    g.bin = bin_ext_.data();
+    active_.limiter_levels = core.limiter_levels;
+    if (core.wake) {
+      wake_ext_.assign(ne, INT8_MIN);
+      active_.wake = wake_ext_.data();
+    }
+  }
+}
+
+void DistributedSph::particles_removed(const std::vector<std::size_t>& kept) {
+  for (std::vector<double>* v : {&omega_local_, &count_local_, &mu_local_, &rho_last_, &h_last_, &t_last_, &drho_dt_})
+    if (!v->empty()) keep_entries(*v, kept, v == &omega_local_ ? 1.0 : 0.0);
+  solver_.restore_carried(solver_.global_h(), mu_local_);  // dt_limits reads it before the next forces
 }
 
 void DistributedSph::density(State& s) {
   Particles& p = s.particles;
   const Settings& set = solver_.settings();
   const bool adaptive = set.smoothing == Smoothing::Adaptive;
+  // Individual time steps: the inactive particles' rho and h predicted to now before anything is
+  // fetched (the halo then holds them predicted), as the one-rank solver predicts its own.
+  const ActiveSet& core = s.active();
+  individual_ = core.individual;
+  const bool subset = !core.all();
+  solver_.set_external_prediction(individual_);
+  if (individual_ && subset) solver_.predict_density(p, core.of(ParticleType::Gas).mask, s.time(), prediction_of());
+  const std::size_t n = p.size();
+  if (individual_ && omega_local_.size() != n) omega_local_.assign(n, 1.0), count_local_.assign(n, 0.0);
   // The whole gas's box and count: the cell grid of a one-rank run (neighbours.hpp CellGrid).
   const double inf = std::numeric_limits<double>::infinity();
   double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};
@@ -143,7 +173,13 @@ void DistributedSph::density(State& s) {
     build_extended(s, radius);
     if (!known)
       for (double& v : ext_.particles.h) v = 0;
-    if (adaptive) solver_.prepare_extended(ext_.particles.size());
+    if (adaptive && !subset) solver_.prepare_extended(ext_.particles.size());
+    if (subset) {  // the inactive particles' Omega and count of their own last evaluation
+      const std::size_t ne = ext_.particles.size();
+      std::vector<double> omega(ne, 1.0), count(ne, 0.0);
+      for (std::size_t i = 0; i < n; ++i) omega[ext_of_local_[i]] = omega_local_[i], count[ext_of_local_[i]] = count_local_[i];
+      solver_.restore_per_particle(std::move(omega), count);
+    }
     update_sample(p);
     solver_.set_active_override(&active_);
     solver_.set_global_sample(&sample_);
@@ -176,6 +212,16 @@ void DistributedSph::density(State& s) {
     const std::uint32_t q = ext_of_local_[i];
     p.rho[i] = e.rho[q];
     p.h[i] = e.h[q];
+  }
+  if (individual_) {
+    const std::vector<double>& omega = solver_.omega_by_particle();
+    const std::vector<double> counts = solver_.count_by_particle();
+    for (std::size_t i = 0; i < n; ++i)
+      if (core.gas_active(i)) {
+        const std::uint32_t q = ext_of_local_[i];
+        if (adaptive) omega_local_[i] = omega[q];
+        count_local_[i] = counts[q];
+      }
   }
   // The report over this rank's particles, then every rank's: min, max, and the ranks' medians' median.
   DensityReport& r = solver_.report();
@@ -232,6 +278,7 @@ void DistributedSph::forces(State& s) {
     if (adaptive) omega[ext_of_halo_[k]] = got[kFields * k + 8];
   }
   solver_.refresh_neighbour_density(e);
+  if (!wake_ext_.empty()) std::fill(wake_ext_.begin(), wake_ext_.end(), INT8_MIN);
   solver_.set_active_override(&active_);
   try {
     solver_.forces(ext_);
@@ -240,15 +287,38 @@ void DistributedSph::forces(State& s) {
     throw;
   }
   solver_.set_active_override(nullptr);
-  std::vector<double> mu(n);
+  // The active particles' results (all of this rank's with global steps); the others keep theirs.
+  const ActiveSet& core = s.active();
   const std::vector<double>& mu_ext = solver_.last_mu_max();
+  const std::vector<double>& drho_ext = solver_.drho_dt();
+  if (mu_local_.size() != n) mu_local_.assign(n, 0.0);
+  if (individual_ && rho_last_.size() != n) {
+    rho_last_.assign(p.rho.begin(), p.rho.end());
+    h_last_.assign(p.h.begin(), p.h.end());
+    t_last_.assign(n, s.time());
+    drho_dt_.assign(n, 0.0);
+  }
   for (std::size_t i = 0; i < n; ++i) {
+    if (!core.gas_active(i)) continue;
     const std::uint32_t q = ext_of_local_[i];
     p.ax[i] = e.ax[q], p.ay[i] = e.ay[q], p.az[i] = e.az[q];
     p.dudt[i] = e.dudt[q];
-    mu[i] = mu_ext[q];
+    mu_local_[i] = mu_ext[q];
+    if (individual_) {
+      rho_last_[i] = p.rho[i], h_last_[i] = p.h[i], t_last_[i] = s.time();
+      drho_dt_[i] = drho_ext[q];
+    }
   }
-  solver_.restore_carried(solver_.global_h(), std::move(mu));  // dt_limit reads it in this rank's order
+  solver_.restore_carried(solver_.global_h(), mu_local_);  // dt_limit reads it in this rank's order
+  if (core.wake && !wake_ext_.empty()) {  // the limiter: this rank's wake-ups, and the halo's to their owners
+    std::vector<double> halo_wake(nh), mine(n, -1e300);
+    for (std::size_t k = 0; k < nh; ++k) halo_wake[k] = wake_ext_[ext_of_halo_[k]];
+    halo_.return_max(halo_wake.data(), mine.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const int w = std::max<int>(wake_ext_[ext_of_local_[i]], mine[i] > -1e299 ? static_cast<int>(mine[i]) : INT8_MIN);
+      if (w > core.wake[i]) core.wake[i] = static_cast<std::int8_t>(w);
+    }
+  }
 }
 
 }  // namespace cloudfall::sph

@@ -36,7 +36,7 @@ void Solver::forces(State& s) {
     force_loop<false>(s);
   else
     force_loop<true>(s);
-  if (active_of(s).individual) record_evaluated(s);
+  if (active_of(s).individual && !external_prediction_) record_evaluated(s);
 }
 
 // Individual time steps: what each particle's prediction starts from, set at its own evaluations.
@@ -64,22 +64,27 @@ void Solver::record_evaluated(const State& s) {
 // forces, and the EOS's pressures, see their neighbours at the current time.
 void Solver::predict_inactive(State& s) {
   Particles& p = s.particles;
-  const std::size_t n = p.size();
   const ActiveSet& act = active_of(s);
-  if (act.all() || rho_last_.size() != n || drho_dt_.size() != n) return;
-  const std::uint8_t* mask = act.of(ParticleType::Gas).mask;
+  if (act.all()) return;
+  predict_density(p, act.of(ParticleType::Gas).mask, s.time(), {&rho_last_, &h_last_, &t_last_, &drho_dt_});
+}
+
+void Solver::predict_density(Particles& p, const std::uint8_t* mask, double t,
+                             const std::array<const std::vector<double>*, 4>& last) const {
+  const std::size_t n = p.size();
+  const std::vector<double> &rho_last = *last[0], &h_last = *last[1], &t_last = *last[2], &drho_dt = *last[3];
+  if (rho_last.size() != n || drho_dt.size() != n) return;
   const double d = static_cast<double>(kernel_.dimensions());
   const bool adaptive = settings_.smoothing == Smoothing::Adaptive;
-  const double t = s.time();
   const auto sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t si = 0; si < sn; ++si) {
     const auto i = static_cast<std::size_t>(si);
     if (mask[i]) continue;
-    double x = drho_dt_[i] / rho_last_[i] * (t - t_last_[i]);
+    double x = drho_dt[i] / rho_last[i] * (t - t_last[i]);
     x = std::clamp(x, -0.5, 0.5);  // a factor e^(1/2) at most between two of its evaluations
-    p.rho[i] = rho_last_[i] * std::exp(x);
-    if (adaptive) p.h[i] = h_last_[i] * std::exp(-x / d);
+    p.rho[i] = rho_last[i] * std::exp(x);
+    if (adaptive) p.h[i] = h_last[i] * std::exp(-x / d);
   }
 }
 

@@ -18,6 +18,7 @@
 #include <cloudfall/neighbours.hpp>
 #include <cloudfall/state.hpp>
 #include <cloudfall/tree.hpp>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <utility>
@@ -62,6 +63,15 @@ class Solver {
     std::function<double(std::vector<double>&)> median;  // collective: the median of every rank's values
   };
   void set_active_override(const ActiveSet* a) { active_override_ = a; }
+  // Individual time steps on several ranks: the caller predicts the inactive particles' rho and h
+  // and keeps what the prediction starts from (in its own order), so density() and forces() do
+  // neither; forces() still leaves each active particle's drho/dt in drho_dt() (the set's order).
+  void set_external_prediction(bool on) { external_prediction_ = on; }
+  const std::vector<double>& drho_dt() const { return drho_dt_; }
+  // The prediction of predict_inactive for p's particles with mask[i] == 0, from `last` = {rho, h,
+  // t, drho/dt} of each one's last evaluation (nothing when their lengths are not p's).
+  void predict_density(Particles& p, const std::uint8_t* mask, double t,
+                       const std::array<const std::vector<double>*, 4>& last) const;
   // After the halo's rho, h (into p) and, in adaptive mode, Omega (into omega_by_particle())
   // came from their owners: the sorted copies forces() reads, and the tree's h_max.
   void refresh_neighbour_density(const Particles& p) {
@@ -174,6 +184,7 @@ class Solver {
   // Original order: each particle's rho, h, time and drho/dt at its own last evaluation (the
   // start of the inactive particles' prediction).
   std::vector<double> rho_last_, h_last_, t_last_, drho_dt_;
+  bool external_prediction_ = false;
   void record_evaluated(const State& s);
  public:
   void predict_inactive(State& s);

@@ -104,30 +104,45 @@ class SphHydro final : public Hydro {
   }
 
   void particles_removed(State&, ParticleType t, const std::vector<std::size_t>& kept) override {
-    if (t == ParticleType::Gas) solver_.particles_removed(kept);
+    if (t != ParticleType::Gas) return;
+    if (world().distributed())
+      distributed_.particles_removed(kept);  // the solver's own arrays are the extended set's
+    else
+      solver_.particles_removed(kept);
   }
 
   // Checkpoints (solver.hpp restore_carried). The cell list and the sorted arrays are rebuilt by
   // every density() from the positions alone: not saved. Adaptive h_i live in particles.h.
+  // Several ranks: the per-particle arrays are DistributedSph's, in this rank's order.
   void save_state(ModuleState& st) const override {
+    const bool distributed = world().distributed();
     st.put("h_global", solver_.global_h());
     // Per particle (put_particles): they follow their particles to another rank count on resume.
-    st.put_particles("mu_max", ParticleType::Gas, solver_.last_mu_max());
-    if (solver_.individual()) {
-      st.put_particles("omega", ParticleType::Gas, solver_.omega_by_particle());
-      st.put_particles("neighbour_count", ParticleType::Gas, solver_.count_by_particle());
-      const char* names[] = {"rho_last", "h_last", "t_last", "drho_dt"};
-      const auto arrays = solver_.prediction_arrays();
-      for (std::size_t k = 0; k < arrays.size(); ++k) st.put_particles(names[k], ParticleType::Gas, *arrays[k]);
+    st.put_particles("mu_max", ParticleType::Gas, distributed ? distributed_.mu_max() : solver_.last_mu_max());
+    if (distributed ? distributed_.individual() : solver_.individual()) {
+      st.put_particles("omega", ParticleType::Gas, distributed ? distributed_.omega() : solver_.omega_by_particle());
+      st.put_particles("neighbour_count", ParticleType::Gas,
+                       distributed ? distributed_.neighbour_count() : solver_.count_by_particle());
+      const auto mine = distributed_.prediction_of();
+      const std::vector<const std::vector<double>*> arrays =
+          distributed ? std::vector<const std::vector<double>*>(mine.begin(), mine.end()) : solver_.prediction_arrays();
+      for (std::size_t k = 0; k < arrays.size(); ++k) st.put_particles(kPredictionNames[k], ParticleType::Gas, *arrays[k]);
     }
   }
   void restore_state(const ModuleState& st) override {
+    const bool distributed = world().distributed();
+    if (distributed) {
+      distributed_.mu_max() = st.reals("mu_max");
+      distributed_.omega() = st.has("omega") ? st.reals("omega") : std::vector<double>{};
+      distributed_.neighbour_count() = st.has("neighbour_count") ? st.reals("neighbour_count") : std::vector<double>{};
+      if (distributed_.omega().size() != distributed_.neighbour_count().size()) distributed_.omega().clear();
+    }
     solver_.restore_carried(st.real("h_global"), st.reals("mu_max"));
-    if (st.has("neighbour_count")) solver_.restore_per_particle(st.has("omega") ? st.reals("omega") : std::vector<double>{}, st.reals("neighbour_count"));
-    const char* names[] = {"rho_last", "h_last", "t_last", "drho_dt"};
-    const auto arrays = solver_.prediction_arrays();
+    if (!distributed && st.has("neighbour_count"))
+      solver_.restore_per_particle(st.has("omega") ? st.reals("omega") : std::vector<double>{}, st.reals("neighbour_count"));
+    const auto arrays = prediction_arrays(distributed);
     for (std::size_t k = 0; k < arrays.size(); ++k)
-      if (st.has(names[k])) *arrays[k] = st.reals(names[k]);
+      *arrays[k] = st.has(kPredictionNames[k]) ? st.reals(kPredictionNames[k]) : std::vector<double>{};
   }
 
  private:
@@ -144,6 +159,13 @@ class SphHydro final : public Hydro {
     s.dimensions = static_cast<int>(p.get<long long>("dimensions"));
     s.h_tolerance = p.get<double>("h_tolerance");
     return s;
+  }
+
+  static constexpr const char* kPredictionNames[] = {"rho_last", "h_last", "t_last", "drho_dt"};
+  std::vector<std::vector<double>*> prediction_arrays(bool distributed) {
+    if (!distributed) return solver_.prediction_arrays();
+    const auto a = distributed_.prediction();
+    return {a.begin(), a.end()};
   }
 
   sph::Solver solver_;

@@ -30,6 +30,10 @@ class CLOUDFALL_API AllMassive {
   // Collective: another per-particle array of this rank's massive particles (one value each, in the
   // order of the MassiveParticles given to gather) in the gathered order.
   std::vector<double> gather_values(const double* local) const;
+  // Individual time steps: the gathered places of this rank's particles k with active[k] != 0 (all
+  // of them when active is null), as a mask over the n places and as an ascending list.
+  void active_rows(const std::uint8_t* active, std::vector<std::uint8_t>& mask_out,
+                   std::vector<std::uint32_t>& rows_out) const;
   // out[k] = all[rows[k]] for this rank's particles.
   void pick(const double* all, double* out) const {
     for (std::size_t k = 0; k < rows.size(); ++k) out[k] = all[rows[k]];

@@ -25,6 +25,10 @@ class CLOUDFALL_API GasHalo {
   // halo[k * components + c] = the owner's local[i * components + c] for halo particle k.
   void fetch(const double* local, double* halo, int components = 1) const;
   void fetch(const std::int64_t* local, std::int64_t* halo) const;
+  // The reverse, for values the halo's users computed for the halo's particles: local[i] = max(local[i],
+  // halo[k]) on the owner, for every halo particle k of every rank that is its particle i (the time-step
+  // limiter's wake-ups, active_set.hpp).
+  void return_max(const double* halo, double* local) const;
 
  private:
   std::vector<std::uint32_t> send_index_;     // local indices sent, grouped by destination rank

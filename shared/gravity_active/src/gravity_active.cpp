@@ -1,5 +1,6 @@
 #include "gravity_active.hpp"
 
+#include <cloudfall/comm.hpp>
 #include <cloudfall/gravity_time_step.hpp>
 #include <cloudfall/module_state.hpp>
 
@@ -74,6 +75,7 @@ void GravitySteps::record(const State& s, const ActiveMassive& a, const double* 
   if (!s.active().individual) return;
   const std::size_t n = a.size();
   if (q_.size() != n) q_.assign(n, 0.0);
+  offsets_ = massive_offsets(s.particles);
   auto one = [&](std::size_t i) {
     const double g2 = gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i];
     const double e = eps ? eps[i] : eps_all;
@@ -105,37 +107,62 @@ void GravitySteps::lower(const State& s, ParticleType t, double eta, double fall
   }
 }
 
-void GravitySteps::particles_removed(const Particles& p, ParticleType t, const std::vector<std::size_t>& kept) {
+// Each type's block of q is where the last record (or removal) left it (offsets_): when a sink is
+// made, the gas is told first, with the new sink already in p.
+void GravitySteps::particles_removed(const Particles&, ParticleType t, const std::vector<std::size_t>& kept) {
   if (q_.empty()) return;
-  const std::size_t others = p.total_size() - p.of(t).size();  // the other types did not change
-  if (q_.size() < others) {
+  if (offsets_.size() != particle_type_count + 1 || offsets_.back() != q_.size()) {
     q_.clear();  // not this run's values: start again from no limit, as after a count change
+    offsets_.clear();
     return;
   }
-  const std::size_t old_n = q_.size() - others;
-  std::size_t begin = 0;  // type t's first entry in massive order
-  for (ParticleType u : all_particle_types) {
-    if (u == t) break;
-    begin += p.of(u).size();
-  }
-  std::vector<double> part(q_.begin() + static_cast<std::ptrdiff_t>(begin),
-                           q_.begin() + static_cast<std::ptrdiff_t>(begin + old_n));
+  const auto k = static_cast<std::size_t>(t);
+  const std::size_t begin = offsets_[k], end = offsets_[k + 1];
+  std::vector<double> part(q_.begin() + static_cast<std::ptrdiff_t>(begin), q_.begin() + static_cast<std::ptrdiff_t>(end));
   double q_max = 0;
   for (double q : q_) q_max = std::max(q_max, q);
+  // A replicated type (the sinks) changes on every rank alike: its new particles' q is the same
+  // everywhere, the largest of every rank's (as on one rank).
+  if (Comm::replicated(t)) q_max = world().max(q_max);
   keep_entries(part, kept, q_max);
   if (part.empty()) part.assign(kept.size(), q_max);
   std::vector<double> out(q_.begin(), q_.begin() + static_cast<std::ptrdiff_t>(begin));
   out.insert(out.end(), part.begin(), part.end());
-  out.insert(out.end(), q_.begin() + static_cast<std::ptrdiff_t>(begin + old_n), q_.end());
+  out.insert(out.end(), q_.begin() + static_cast<std::ptrdiff_t>(end), q_.end());
   q_.swap(out);
+  const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(part.size()) - static_cast<std::ptrdiff_t>(end - begin);
+  for (std::size_t u = k + 1; u < offsets_.size(); ++u)
+    offsets_[u] = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(offsets_[u]) + shift);
 }
 
+// Per type (ModuleState::put_particles), so that each particle's value follows it to whichever rank
+// gets it on a resume or a rebalance.
 void GravitySteps::save(ModuleState& record) const {
-  if (!q_.empty()) record.put("gravity_q", q_);
+  if (q_.empty() || offsets_.size() != particle_type_count + 1 || offsets_.back() != q_.size()) return;
+  for (ParticleType t : all_particle_types) {
+    const auto k = static_cast<std::size_t>(t);
+    record.put_particles(std::string("gravity_q.") + particle_type_name(t), t,
+                         std::vector<double>(q_.begin() + static_cast<std::ptrdiff_t>(offsets_[k]),
+                                             q_.begin() + static_cast<std::ptrdiff_t>(offsets_[k + 1])));
+  }
 }
 
 void GravitySteps::restore(const ModuleState& record) {
-  q_ = record.has("gravity_q") ? record.reals("gravity_q") : std::vector<double>{};
+  q_.clear();
+  offsets_.clear();
+  if (record.has("gravity_q")) {  // a checkpoint of an earlier version: one array
+    q_ = record.reals("gravity_q");
+    return;
+  }
+  offsets_.push_back(0);
+  for (ParticleType t : all_particle_types) {
+    const std::string key = std::string("gravity_q.") + particle_type_name(t);
+    if (record.has(key)) {
+      const std::vector<double>& v = record.reals(key);
+      q_.insert(q_.end(), v.begin(), v.end());
+    }
+    offsets_.push_back(q_.size());
+  }
 }
 
 }  // namespace cloudfall::gravity_active

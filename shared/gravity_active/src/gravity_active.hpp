@@ -59,15 +59,19 @@ class GravitySteps {
   // particles of type t; without recorded values (global steps, or before the first solve)
   // fallback, the module's dt_limit(), for each of them.
   void lower(const State& s, ParticleType t, double eta, double fallback, double* limit) const;
-  // Module::particles_removed: compacts q for type t (p as it is now). A particle added since (a
-  // new sink) gets the largest q of any particle, the shortest step, until its first solve.
+  // Module::particles_removed: compacts type t's block of q (where the last record left it, so that
+  // the other types may have changed in p already). A particle added since (a new sink) gets the
+  // largest q of any particle (of any rank, for a replicated type), the shortest step, until its
+  // first solve.
   void particles_removed(const Particles& p, ParticleType t, const std::vector<std::size_t>& kept);
-  // Checkpoints (the key "gravity_q", written only when there are values).
+  // Checkpoints: per type, "gravity_q.gas", "gravity_q.sinks", ... (put_particles), written only
+  // when there are values.
   void save(ModuleState& record) const;
   void restore(const ModuleState& record);
 
  private:
   std::vector<double> q_;  // massive order
+  std::vector<std::size_t> offsets_;  // where each type starts in q_ (massive_offsets), at the last record
 };
 
 }  // namespace cloudfall::gravity_active
