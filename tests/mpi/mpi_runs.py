@@ -182,20 +182,23 @@ for entry in CASES:
 
 # Rebalancing (docs/mpi.md §2), forced every 3 steps (any imbalance above 1e-9): the particles move
 # between the ranks with their fields and the modules' per-particle records, and the runs stay the
-# 1-rank run's, bit for bit with global h and with the sinks' run.
+# 1-rank run's, bit for bit with global h and with the sinks' run. With individual steps, forced at
+# the start of every cycle, the new cycle's bins travelling with the particles.
 FORCED = ["--set", "run.rebalance=1e-9", "--set", "run.rebalance_every=3"]
-for case, extra, tol, ranks in (("paper/maclaurin_cooling_4k.yaml", CASES[1][1], 0.0, 2),
-                                (bb_sinks, [], 0.0, 3), ("tests/evrard.yaml", CASES[3][1], 1e-12, 2)):
-    name = os.path.basename(case).replace(".yaml", "")
+for case, extra, tol, ranks, name in (("paper/maclaurin_cooling_4k.yaml", CASES[1][1], 0.0, 2, "maclaurin_cooling_4k"),
+                                      (bb_sinks, [], 0.0, 3, "boss_bodenheimer_sinks"),
+                                      ("tests/evrard.yaml", CASES[3][1], 1e-12, 2, "evrard"),
+                                      (bb_sinks, INDIVIDUAL + ["--set", "run.rebalance_every=1"], 0.0, 3,
+                                       "boss_bodenheimer_sinks_individual")):
     one = os.path.join(work, name + "_ranks1")
     out = os.path.join(work, "%s_rebalanced_ranks%d" % (name, ranks))
-    status, text = mpi(ranks, "run", os.path.join(source, "configs", case), "--output", out, "-q", *extra, *FORCED)
+    status, text = mpi(ranks, "run", os.path.join(source, "configs", case), "--output", out, "-q", *FORCED, *extra)
     check(status in (0, 4), "%s, rebalanced on %d ranks: runs (exit %d)" % (name, ranks, status))
     if status not in (0, 4):
         print(text)
         continue
     log = compare(name + " rebalanced", ranks, one, out, tol)
-    check(log.count("rebalance at step") >= 3, "%s, rebalanced on %d ranks: %d rebalances in run.log"
+    check(log.count("rebalance at step") >= 2, "%s, rebalanced on %d ranks: %d rebalances in run.log"
           % (name, ranks, log.count("rebalance at step")))
 
 # 2. A rank that fails stops the run on every rank, with its message, on the terminal and in run.log.

@@ -36,8 +36,8 @@ ParamSpec run_spec() {
                      "measured time per particle (docs/mpi.md §2); 0: never")
       .min(0.0);
   s.optional<long long>("rebalance_every", 20,
-                        "several ranks: the steps over which the ranks' compute times are measured before each "
-                        "test of run.rebalance")
+                        "several ranks: the steps (with individual steps: the cycles) over which the ranks' compute "
+                        "times are measured before each test of run.rebalance")
       .min(1);
   // More threads than the machine has only slows a run down, and a run file is meant to move between
   // machines (a cluster node's file on a laptop): such a value is capped with a warning, not refused.

@@ -1,5 +1,6 @@
 // Rebalancing by measured work (docs/mpi.md §2): at the end of every run.rebalance_every steps
-// (global steps: every step ends at a full synchronisation) the ranks compare the wall time each
+// (global steps: every step ends at a full synchronisation; individual steps: every cycle, once
+// the new cycle's bins are given, which travel as TimeBin and TimeStep) the ranks compare the wall time each
 // spent computing (its wall time less its time in communication and waiting, Comm::seconds);
 // when the busiest exceeds the mean by more than run.rebalance, every particle is weighted by its
 // rank's time per particle, and the Morton curve of the decomposition is cut again into pieces of

@@ -43,9 +43,6 @@ void RunLoop::check_individual() {
     log_.warn(cfg.file + ": run.timesteps: individual with neither run.dt_max nor output.snapshot_interval: the whole "
               "run is one cycle, so stats.csv gets its rows, and a signal its checkpoint, only at the end; set "
               "run.dt_max to the interval at which every particle should be synchronised");
-  if (world().distributed() && cfg.run.get<double>("rebalance") > 0)
-    log_.info("run.rebalance: with individual time steps the particles stay on the ranks of the initial cut "
-              "(rebalancing runs with global steps only, docs/mpi.md section 2)");
   for (const auto& lm : ms_.modules)
     if (needs_individual_support(lm) && !lm.get()->supports_individual_steps())
       throw ConfigError(cfg.file + ": run.timesteps: individual: " + lm.role + " plugin '" + lm.name() +
@@ -260,7 +257,21 @@ int RunLoop::loop_individual() {
       wrote_last_ = true;
       while (next_snap_ <= s.time() * (1 + 1e-12)) next_snap_ += interval;
     }
-    if (s.time() < end * (1 - 1e-12)) begin_cycle();
+    if (s.time() < end * (1 - 1e-12)) {
+      begin_cycle();
+      // A full synchronisation, the new cycle's bins given (the limiter's last wake-ups in them):
+      // the ranks' work evened out, each particle's bin going with it (TimeBin, TimeStep).
+      if (world().distributed() && s.step() < max_steps) {
+        bins_.store(s.particles);
+        if (rebalancer_.after_step(s, ms_, log_)) {
+          const double cycle = bins_.cycle();
+          init_bins();
+          bins_.begin_cycle(cycle);
+          bins_.load(s.particles);
+        }
+        if (imbalance_metric_.valid()) s.set_metric(imbalance_metric_, rebalancer_.last_imbalance());
+      }
+    }
     progress(wrote_last_);
     // A signal reaches every rank, not necessarily in the same cycle: the largest pending one decides.
     if (const int sig = static_cast<int>(world().max(static_cast<long long>(RunSignals::pending())))) {
