@@ -173,9 +173,13 @@ bool Rebalancer::after_step(State& s, ModuleSet& ms, Log& log) {
     restart_clock();
     return false;
   }
-  std::size_t mine = 0;
-  for (ParticleType t : all_particle_types)
-    if (!Comm::replicated(t)) mine += s.particles.of(t).size();
+  auto own_count = [&] {  // this rank's particles of the types that are cut
+    std::size_t k = 0;
+    for (ParticleType t : all_particle_types)
+      if (!Comm::replicated(t)) k += s.particles.of(t).size();
+    return k;
+  };
+  const std::size_t mine = own_count();
   const std::vector<int> owners = weighted_owners(s.particles, busy / static_cast<double>(std::max<std::size_t>(mine, 1)));
   if (owners.empty()) {
     restart_clock();
@@ -183,11 +187,7 @@ bool Rebalancer::after_step(State& s, ModuleSet& ms, Log& log) {
   }
   // The modules' states, their per-particle records as fields that travel (checkpoint.hpp).
   Checkpoint c;
-  for (const auto& lm : ms.modules) {
-    CheckpointModule m{lm.role, lm.name(), {}};
-    stage(lm.name(), "save_state", s, [&] { lm.get()->save_state(m.state); });
-    c.modules.push_back(std::move(m));
-  }
+  c.modules = save_module_states(ms, s);
   Particles copy;
   if (move_entries_to_fields(c, copy, s.particles)) {
     migrate_particles(copy, owners);
@@ -200,9 +200,7 @@ bool Rebalancer::after_step(State& s, ModuleSet& ms, Log& log) {
     const LoadedModule& lm = ms.modules[i];
     stage(lm.name(), "restore_state", s, [&] { lm.get()->restore_state(c.modules[i].state); });
   }
-  std::size_t now = 0;
-  for (ParticleType t : all_particle_types)
-    if (!Comm::replicated(t)) now += s.particles.of(t).size();
+  const std::size_t now = own_count();
   const long long most_now = w.max(static_cast<long long>(now));
   char b[64];
   std::snprintf(b, sizeof b, "%.1f%%", 100 * imbalance_);

@@ -14,6 +14,7 @@
 #include "cloudfall/comm.hpp"
 #include "cloudfall/errors.hpp"
 #include "cloudfall_core/snapshot.hpp"
+#include "core_driver.hpp"
 
 namespace cloudfall::core {
 
@@ -211,6 +212,16 @@ void sync_file(const std::string& name) {
 }
 
 }  // namespace
+
+std::vector<CheckpointModule> save_module_states(const ModuleSet& ms, const State& s) {
+  std::vector<CheckpointModule> out;
+  for (const auto& lm : ms.modules) {
+    CheckpointModule m{lm.role, lm.name(), {}};
+    stage(lm.name(), "save_state", s, [&] { lm.get()->save_state(m.state); });
+    out.push_back(std::move(m));
+  }
+  return out;
+}
 
 std::string checkpoint_name(int index) {
   char buf[32];

@@ -24,6 +24,7 @@
 #include "cloudfall/module_state.hpp"
 #include "cloudfall/particles.hpp"
 #include "cloudfall/units.hpp"
+#include "cloudfall_core/simulation.hpp"
 
 namespace cloudfall::core {
 
@@ -44,6 +45,9 @@ struct Checkpoint {
   ModuleState metrics;      // names (text, one per line), docs (text, one per line), values (reals)
   std::vector<CheckpointModule> modules;
 };
+
+// Every module's saved state (Module::save_state), in the order of ms.modules.
+std::vector<CheckpointModule> save_module_states(const ModuleSet& ms, const State& s);
 
 // "checkpoint_0003.h5"
 std::string checkpoint_name(int index);

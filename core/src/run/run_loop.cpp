@@ -178,11 +178,7 @@ void RunLoop::write_checkpoint() {
   c.metrics.put("names", join_lines(s_->metric_names()));
   c.metrics.put("docs", join_lines(docs));
   c.metrics.put("values", values);
-  for (const auto& lm : ms_.modules) {
-    CheckpointModule m{lm.role, lm.name(), {}};
-    stage(lm.name(), "save_state", *s_, [&] { lm.get()->save_state(m.state); });
-    c.modules.push_back(std::move(m));
-  }
+  c.modules = save_module_states(ms_, *s_);
   const int index = checkpoint_index_ + 1;
   const fs::path path = dir_ / checkpoint_name(index);
   core::write_checkpoint(path.string(), s_->particles, c);
