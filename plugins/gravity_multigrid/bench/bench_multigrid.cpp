@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <random>
 
 #include "../src/multigrid_gravity.hpp"
 #include "../tests/test_helpers.hpp"
@@ -24,10 +25,11 @@ struct Run {
   Field f;
 };
 
+// One solve from nothing (a new module each repetition, so the warm start has no previous solve).
 Run solve(const Particles& p, const Settings& s, int reps) {
-  MultigridGravity g(s);
   Run r{SolveStats(), 1e30, Field(p.size())};
   for (int k = 0; k < reps; ++k) {
+    MultigridGravity g(s);
     const double t0 = now();
     r.st = g.compute(p.size(), p.x.data(), p.y.data(), p.z.data(), p.m.data(), nullptr, 1.0, r.f.ax.data(),
                      r.f.ay.data(), r.f.az.data(), r.f.phi.data());
@@ -91,6 +93,49 @@ int main(int argc, char** argv) {
   {
     const Particles p = quiet_maclaurin(32000, 1.0, 1.0);
     line("Maclaurin disk N=32k, 80k cells", solve(p, Settings(), reps));
+  }
+
+  // --- a sequence of solves, as in a run: the warm start against the paper's cold solves ----------------
+  {
+    std::printf("sequence of 40 solves (contracting by 0.3%% and moving by up to 0.05 H per axis per solve), "
+                "mean per solve:\n");
+    const Particles sets[] = {bcc_sphere(32000, 1.0, 1.0), quiet_maclaurin(32000, 1.0, 1.0)};
+    const char* names[] = {"bcc sphere N=32k", "Maclaurin disk N=32k"};
+    for (int k = 0; k < 2; ++k) {
+      Settings paper;  // the stopping rule over whole cycles, the coarse cube to the fine tolerance, no warm start
+      paper.warm_start = false;
+      paper.last_sweep_change = false;
+      paper.coarse_tolerance = paper.tolerance;
+      Settings warm;
+      warm.warm_start = true;
+      for (const Settings& s : {paper, Settings(), warm}) {
+        Particles p = sets[k];
+        std::mt19937_64 rng(3);
+        std::uniform_real_distribution<double> U(-1.0, 1.0);
+        MultigridGravity g(s);
+        Field f(p.size());
+        double work = 0, fine = 0, coarse = 0, warm = 0, t = 0;
+        const int solves = 40;
+        for (int n = 0; n < solves; ++n) {
+          const double t0 = now();
+          const SolveStats st = g.compute(p.size(), p.x.data(), p.y.data(), p.z.data(), p.m.data(), nullptr, 1.0,
+                                          f.ax.data(), f.ay.data(), f.az.data(), f.phi.data());
+          t += now() - t0;
+          work += st.work_fine_sweeps;
+          fine += st.fine_cycles;
+          coarse += st.coarse_cycles;
+          warm += st.warm;
+          for (std::size_t i = 0; i < p.size(); ++i) {
+            p.x[i] = 0.997 * p.x[i] + 0.05 * st.H * U(rng);
+            p.y[i] = 0.997 * p.y[i] + 0.05 * st.H * U(rng);
+            p.z[i] = 0.997 * p.z[i] + 0.05 * st.H * U(rng);
+          }
+        }
+        std::printf("  %-22s %-34s cycles %.2f+%.2f  work %5.1f  warm %2.0f%%  t %.4f s\n", names[k],
+                    s.warm_start ? "warm_start: true" : s.last_sweep_change ? "default (sweep rule, coarse 1e-2)" : "paper's reading (cycle rule)",
+                    coarse / solves, fine / solves, work / solves, 100.0 * warm / solves, t / solves);
+      }
+    }
   }
 
   // --- cost against the cell count at fixed N ------------------------------------------------------------

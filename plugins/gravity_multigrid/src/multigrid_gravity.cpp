@@ -152,6 +152,27 @@ void MultigridGravity::direct_outliers(std::size_t n, const double* x, const dou
   }
 }
 
+void MultigridGravity::add_shifted_detail(const int shift[3]) {
+  // New vertex (i, j, k) sits where the old lattice's (i + sx, j + sy, k + sz) did; only interior
+  // vertices of both carry detail (on the faces both solutions are the coarse values).
+  const Grid3D& d = detail_;
+  const int nx = phi_f_.nx, ny = phi_f_.ny, nz = phi_f_.nz;
+#pragma omp parallel for schedule(static) if (phi_f_.size() >= kOmpMinPoints)
+  for (int k = 1; k < nz - 1; ++k) {
+    const int ko = k + shift[2];
+    if (ko < 1 || ko >= d.nz - 1) continue;
+    for (int j = 1; j < ny - 1; ++j) {
+      const int jo = j + shift[1];
+      if (jo < 1 || jo >= d.ny - 1) continue;
+      for (int i = 1; i < nx - 1; ++i) {
+        const int io = i + shift[0];
+        if (io < 1 || io >= d.nx - 1) continue;
+        phi_f_(i, j, k) += d(io, jo, ko);
+      }
+    }
+  }
+}
+
 SolveStats MultigridGravity::compute(std::size_t n, const double* x, const double* y, const double* z, const double* m,
                                      const double* h, double G, double* ax, double* ay, double* az, double* phi,
                                      const std::uint8_t* active) {
@@ -281,14 +302,36 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   }
   if (!(H > 0) || !std::isfinite(H)) throw std::invalid_argument("multigrid: cell width is not positive (check h)");
   long long C[3];
+  double fo[3];
+  // Warm start: the previous lattice is kept while its cell width lies within [H, (1 + regrid) H] of
+  // this fresh sizing (so the budget still holds) and the matter, with its margins, fits the box
+  // moved by whole cells to be centred on it. A new lattice is sized (1 + regrid/4) H, so that it
+  // can follow the matter both ways before it must be replaced.
+  int shift[3] = {0, 0, 0};
+  bool warm = false;
+  if (s_.warm_start && !detail_.v.empty() && detail_.H >= H * (1 - 1e-12) && detail_.H <= H * (1 + s_.regrid)) {
+    const double Hp = detail_.H;
+    cells_at(Hp, C);
+    const double po[3] = {detail_.x0, detail_.y0, detail_.z0};
+    warm = true;
+    for (int a = 0; a < 3; ++a) {
+      const double ideal = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(C[a]) * Hp;
+      shift[a] = static_cast<int>(std::llround((ideal - po[a]) / Hp));
+      fo[a] = po[a] + shift[a] * Hp;
+      const double need = s_.margin_cells * Hp * (1 - 1e-9);
+      if (lo[a] - fo[a] < need || fo[a] + static_cast<double>(C[a]) * Hp - hi[a] < need) warm = false;
+    }
+    if (warm) H = Hp;
+  }
+  if (!warm && s_.warm_start && !detail_.v.empty() && s_.sizing != Settings::Sizing::cell_width) H *= 1 + 0.25 * s_.regrid;
   const long long total = cells_at(H, C);
   if (total > s_.max_cells)
     throw std::runtime_error("multigrid: the fine grid would need " + std::to_string(total) + " cells (max_cells " +
                              std::to_string(s_.max_cells) + ")");
   const double Hc = 2.0 * H;
-  // Fine box centred on the matter's bounding box.
-  double fo[3];
-  for (int a = 0; a < 3; ++a) fo[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(C[a]) * H;
+  // Fine box centred on the matter's bounding box (warm: to within half a cell, on the kept lattice).
+  if (!warm)
+    for (int a = 0; a < 3; ++a) fo[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(C[a]) * H;
   // Coarse cube: cell 2H, centred on the fine box to within half a coarse cell, its vertices on the fine
   // lattice's even vertices; at least (2 + coarse_padding) coarse cells beyond every fine face (the cubic
   // interpolation needs 2), and its inscribed sphere about the centre of mass coarse_box_ratio times
@@ -334,6 +377,7 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   mp.gamma = s_.gamma;
   mp.max_cycles = s_.max_cycles;
   mp.min_cycles = 1;
+  mp.last_sweep_change = s_.last_sweep_change;
   st.t_setup = seconds_since(t_start);
 
   // --- 1. Coarse cubical box -----------------------------------------------------------------------------
@@ -361,7 +405,7 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
           if (phi_c_.on_boundary(i, j, k))
             phi_c_(i, j, k) = -G * multipole_.potential_over_minus_G(co[0] + i * Hc, co[1] + j * Hc, co[2] + k * Hc);
   }
-  const double tol_c = s_.tolerance * four_pi_G * std::max(rho_c_max, 1e-300) * Hc * Hc;
+  const double tol_c = s_.coarse_tolerance * four_pi_G * std::max(rho_c_max, 1e-300) * Hc * Hc;
   const MultigridStats sc = coarse_solver_.solve_fmg(phi_c_, rhs_c_, tol_c, mp);
   st.coarse_cycles = sc.cycles;
   st.coarse_work = sc.work;
@@ -381,8 +425,19 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   mehrstellen_rhs(rho_f_, four_pi_G, rhs_f_);
   phi_f_.like(rho_f_);
   interpolate_cubic(phi_c_, oc[0], oc[1], oc[2], phi_f_, /*interior_only=*/false, tmp1_, tmp2_);
+  if (s_.warm_start) {
+    guess_.like(phi_f_);
+    guess_.v = phi_f_.v;
+    if (warm) add_shifted_detail(shift);
+  }
+  st.warm = warm;
   const double tol_f = s_.tolerance * four_pi_G * std::max(rho_f_max, 1e-300) * H * H;
   const MultigridStats sf = fine_solver_.solve(phi_f_, rhs_f_, tol_f, mp);
+  if (s_.warm_start) {
+    detail_.like(phi_f_);
+    const std::size_t nv = phi_f_.v.size();
+    for (std::size_t i = 0; i < nv; ++i) detail_.v[i] = phi_f_.v[i] - guess_.v[i];
+  }
   st.fine_cycles = sf.cycles;
   st.fine_work = sf.work;
   st.fine_change = sf.last_change / tol_f;

@@ -18,6 +18,7 @@ namespace {
 using Sizing = mg::Settings::Sizing;
 enum class MultipoleSource { Grid, Particles };
 enum class Cycle { V = 1, W = 2 };  // the cycle index gamma
+enum class Change { Cycle, Sweep };  // what the stopping rule measures
 
 std::string fmt(const char* f, double a) {
   char buf[64];
@@ -73,6 +74,19 @@ ParamSpec MultigridGravityModule::describe() {
                      "stop when the largest change of phi in a cycle is below tolerance x 4 pi G rho_max H^2 (ML91: 1e-5)")
       .min_exclusive(0.0)
       .max(1.0);
+  s.optional<double>("coarse_tolerance", d.coarse_tolerance,
+                     "the coarse cube's stopping rule: largest change of phi below coarse_tolerance x 4 pi G rho_max (2H)^2")
+      .min_exclusive(0.0)
+      .max(1.0);
+  s.choice("change", d.last_sweep_change ? Change::Sweep : Change::Cycle, {{"cycle", Change::Cycle}, {"sweep", Change::Sweep}},
+           "what the stopping rule measures: the change of phi over a whole cycle, or over the cycle's last sweep");
+  s.optional<bool>("warm_start", d.warm_start,
+                   "keep the fine lattice between solves (the box moves in whole cells) and start from the previous "
+                   "solve's fine detail");
+  s.optional<double>("regrid", d.regrid,
+                     "with warm_start: keep the lattice while its cell width is within (1 + regrid) of a fresh sizing's")
+      .min_exclusive(0.0)
+      .max(1.0);
   s.optional<long long>("max_cycles", d.max_cycles, "most multigrid cycles per grid and solve").range(1, 1000);
   s.choice("cycle", Cycle::V, {{"V", Cycle::V}, {"W", Cycle::W}}, "multigrid cycle: V or W");
   s.optional<long long>("pre_sweeps", d.pre_sweeps, "coloured Gauss-Seidel sweeps before each coarse-grid correction")
@@ -115,6 +129,10 @@ mg::Settings MultigridGravityModule::settings_from(const Params& p) {
   s.coarse_box_ratio = p.get<double>("coarse_box_ratio");
   s.cubic_fine_box = p.get<bool>("cubic_fine_box");
   s.tolerance = p.get<double>("tolerance");
+  s.coarse_tolerance = p.get<double>("coarse_tolerance");
+  s.last_sweep_change = p.get<Change>("change") == Change::Sweep;
+  s.warm_start = p.get<bool>("warm_start");
+  s.regrid = p.get<double>("regrid");
   s.max_cycles = p.get<int>("max_cycles");
   s.gamma = static_cast<int>(p.get<Cycle>("cycle"));
   s.pre_sweeps = p.get<int>("pre_sweeps");
@@ -155,6 +173,9 @@ void MultigridGravityModule::setup(State& s) {
   metrics_.outliers = s.declare_metric("gravity.outliers", "particles coupled by direct summation instead of the grid");
   metrics_.converged =
       s.declare_metric("gravity.converged", "1 if both grids met the stopping rule in the last solve, else 0");
+  metrics_.warm = s.declare_metric("gravity.warm",
+                                   "1 if the last fine solve started from the previous solve's detail on a kept lattice "
+                                   "(warm_start), else 0");
   metrics_.seconds = s.declare_metric("gravity.seconds", "wall time of the last multigrid gravity evaluation [s]");
   metrics_.dt = s.declare_metric(gravity_dt_metric, gravity_dt_metric_doc);
   // The geometry of both boxes (share/scripts/cf_multigrid_boxes.py draws them over the particles).
@@ -354,6 +375,7 @@ void MultigridGravityModule::report(State& s) {
   s.set_metric(metrics_.coarse_vertices, last_.coarse_n);
   s.set_metric(metrics_.outliers, static_cast<double>(last_.outliers));
   s.set_metric(metrics_.converged, last_.converged ? 1.0 : 0.0);
+  s.set_metric(metrics_.warm, last_.warm ? 1.0 : 0.0);
   s.set_metric(metrics_.seconds, last_.t_total);
   const double fine_origin[3] = {last_.x0, last_.y0, last_.z0};
   const double fine_n[3] = {static_cast<double>(last_.nx), static_cast<double>(last_.ny), static_cast<double>(last_.nz)};
@@ -429,13 +451,12 @@ auto solve_reals(Stats& st) {
 
 }  // namespace
 
-// Checkpoints: the run's solve counters and sums (finish's summary, the cap on convergence
-// warnings), the last solve's statistics with both boxes' geometry (last_stats()) and its
-// time-step limit (read by dt_limit at the start of the next step); timings are named
-// wall_clock.* (docs/design.md). Nothing here feeds the next solve: each solve places both boxes
-// afresh around the particles and starts from zero (full multigrid on the coarse cube, its
-// interpolation on the fine box), so no grid or previous solution needs saving; the accelerations
-// kept beside the limit are scratch. Individual time steps: each particle's criterion for dt_limits.
+// Checkpoints: the warm start's lattice and detail (the next solve starts from them, README "Warm
+// start"), the run's solve counters and sums (finish's summary, the cap on convergence warnings),
+// the last solve's statistics with both boxes' geometry (last_stats()) and its time-step limit
+// (read by dt_limit at the start of the next step); timings are named wall_clock.*
+// (docs/design.md). The accelerations kept beside the limit are scratch. Individual time steps:
+// each particle's criterion for dt_limits.
 void MultigridGravityModule::save_state(ModuleState& record) const {
   record.put("solves", solves_);
   record.put("unconverged", unconverged_);
@@ -448,6 +469,13 @@ void MultigridGravityModule::save_state(ModuleState& record) const {
   for (const auto& [key, v] : solve_reals(last_)) record.put(key, *v);
   record.put("last.converged", last_.converged);
   record.put("last.outliers", static_cast<long long>(last_.outliers));
+  record.put("last.warm", last_.warm);
+  // warm_start: the next solve starts from this lattice and detail, so they are part of the state.
+  const mg::Grid3D& d = gravity_.detail();
+  record.put("warm.H", d.H);
+  record.put("warm.origin", std::vector<double>{d.x0, d.y0, d.z0});
+  record.put("warm.vertices", std::vector<long long>{d.nx, d.ny, d.nz});
+  record.put("warm.detail", d.v);
   steps_.save(record);
 }
 
@@ -463,6 +491,23 @@ void MultigridGravityModule::restore_state(const ModuleState& record) {
   for (const auto& [key, v] : solve_reals(last_)) *v = record.real(key);
   last_.converged = record.flag("last.converged");
   last_.outliers = static_cast<std::size_t>(record.integer("last.outliers"));
+  last_.warm = record.has("last.warm") && record.flag("last.warm");
+  mg::Grid3D d;
+  if (record.has("warm.detail")) {  // checkpoints before the warm start have none: the next solve starts cold
+    const auto& o = record.reals("warm.origin");
+    const auto& n = record.integers("warm.vertices");
+    if (o.size() != 3 || n.size() != 3) throw Error("multigrid: checkpoint record warm.origin/warm.vertices malformed");
+    d.H = record.real("warm.H");
+    d.x0 = o[0];
+    d.y0 = o[1];
+    d.z0 = o[2];
+    d.nx = static_cast<int>(n[0]);
+    d.ny = static_cast<int>(n[1]);
+    d.nz = static_cast<int>(n[2]);
+    d.v = record.reals("warm.detail");
+    if (d.v.size() != d.size()) throw Error("multigrid: checkpoint record warm.detail has the wrong size");
+  }
+  gravity_.set_detail(d);
   steps_.restore(record);
 }
 

@@ -85,7 +85,7 @@ class MultigridGravityModule final : public Gravity {
   gravity_active::ActiveMassive active_;
   gravity_active::GravitySteps steps_;
   struct Metrics {
-    MetricHandle cycles_coarse, cycles_fine, work_sweeps, H, fine_cells, coarse_vertices, outliers, converged, seconds, dt;
+    MetricHandle cycles_coarse, cycles_fine, work_sweeps, H, fine_cells, coarse_vertices, outliers, converged, warm, seconds, dt;
     MetricHandle fine_origin[3], fine_n[3], coarse_origin[3];
   } metrics_;
 };

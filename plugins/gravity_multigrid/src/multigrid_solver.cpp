@@ -72,7 +72,7 @@ void MultigridSolver::cycle(int l, const MultigridParams& p) {
   std::fill(C.u.v.begin(), C.u.v.end(), 0.0);
   for (int g = 0; g < p.gamma; ++g) cycle(l + 1, p);
   prolong_linear_add(C.u, L.u);
-  for (int s = 0; s < p.post_sweeps; ++s) mehrstellen_smooth(L.u, L.f);
+  for (int s = 0; s < p.post_sweeps; ++s) last_sweep_ = mehrstellen_smooth(L.u, L.f);
   work_ += n * p.post_sweeps;
 }
 
@@ -83,11 +83,15 @@ double MultigridSolver::run_cycles(double tol_change, const MultigridParams& p, 
     prev_.v = u.v;
     cycle(top_, p);
     change = 0.0;
+    if (p.last_sweep_change && p.post_sweeps > 0) {
+      change = last_sweep_;
+    } else {
     const std::size_t n = u.v.size();
     const double* a = u.v.data();
     const double* b = prev_.v.data();
 #pragma omp parallel for schedule(static) reduction(max : change) if (n >= kOmpMinPoints)
     for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(a[i] - b[i]));
+    }
     ++st.cycles;
     st.last_change = change;
     if (st.cycles >= p.min_cycles && change < tol_change) {

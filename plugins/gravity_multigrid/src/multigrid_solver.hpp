@@ -30,6 +30,7 @@ struct MultigridParams {
   int max_cycles = 40;
   int min_cycles = 1;     // at least this many cycles before the stopping rule may stop
   int coarsest_max_sweeps = 2000;
+  bool last_sweep_change = false;  // stopping rule on the last post-smoothing sweep's change, not the cycle's
 };
 
 struct MultigridStats {
@@ -59,6 +60,7 @@ class MultigridSolver {
   std::vector<Level> lv_;
   Grid3D prev_, tmp1_, tmp2_;
   double work_ = 0.0;     // in vertex-sweeps, divided by N_0 at the end
+  double last_sweep_ = 0.0;  // max |Δu| of the last smoothing sweep on the top level
   int top_ = 0;
 
   void build(const Grid3D& top, int levels);

@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <vector>
 
 #include "../src/multigrid_gravity.hpp"
 #include "test_helpers.hpp"
@@ -364,6 +366,80 @@ TEST_CASE("results do not depend on the thread count", "[gravity][determinism]")
   for (std::size_t i = 0; i < p.size(); ++i)
     same = same && f1.ax[i] == f2.ax[i] && f1.ay[i] == f2.ay[i] && f1.az[i] == f2.az[i] && f1.phi[i] == f2.phi[i];
   CHECK(same);
+}
+
+// The warm start (Settings::warm_start): the fine lattice is kept while the matter moves, the box
+// moving in whole cells, and each fine solve starts from the coarse solution plus the previous
+// solve's detail. What it may change is the iteration error only: against a module with the same
+// lattice history solved to a 1e-10 tolerance, the forces agree far below the scheme's own error
+// against direct summation (median 1.6e-4 for the bcc sphere, docs/benchmarks.md).
+TEST_CASE("warm start: whole-cell box moves, fewer cycles, forces within the iteration error", "[gravity][warm]") {
+  Particles p = random_sphere(20000, 1.0, 1.0, 11);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> N(-1.0, 1.0);
+  std::vector<double> v(3 * p.size());
+  for (double& x : v) x = N(rng);
+  Settings warm_settings;
+  warm_settings.warm_start = true;
+  Settings tight = warm_settings;
+  tight.tolerance = tight.coarse_tolerance = 1e-10;
+  tight.max_cycles = 200;
+  MultigridGravity g(warm_settings), ref(tight);
+  SolveStats first, prev;
+  double worst_median = 0, worst_max = 0;
+  int warm = 0, cycles = 0;
+  for (int n = 0; n < 8; ++n) {
+    SolveStats st, sr;
+    const Field f = run(g, p, &st);
+    const Field fr = run(ref, p, &sr);
+    if (n == 0) first = st;
+    // The same lattice decisions (they do not depend on the tolerance): the same H and origin.
+    REQUIRE(st.H == sr.H);
+    REQUIRE(st.x0 == sr.x0);
+    REQUIRE(st.nx == sr.nx);
+    if (n > 0) {
+      warm += st.warm;
+      cycles += st.fine_cycles;
+      // The kept lattice: H unchanged, the origin moved by a whole number of cells.
+      if (st.warm) {
+        CHECK(st.H == prev.H);
+        for (const double d : {st.x0 - prev.x0, st.y0 - prev.y0, st.z0 - prev.z0})
+          CHECK(std::abs(d / st.H - std::round(d / st.H)) < 1e-9);
+      }
+    }
+    prev = st;
+    std::vector<double> e(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) e[i] = rel_force_err(f, i, fr.ax[i], fr.ay[i], fr.az[i]);
+    const ErrStats es = stats(e);
+    worst_median = std::max(worst_median, es.median);
+    worst_max = std::max(worst_max, es.max);
+    // Each particle moves by up to 0.05 H per axis and solve, and the sphere contracts by 0.5%
+    // (0.07 H at its surface), drifting by 0.3 H along x.
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double d = 0.05 * st.H;
+      p.x[i] = 0.995 * p.x[i] + d * v[3 * i] + 0.3 * st.H;
+      p.y[i] = 0.995 * p.y[i] + d * v[3 * i + 1];
+      p.z[i] = 0.995 * p.z[i] + d * v[3 * i + 2];
+    }
+  }
+  INFO("warm solves " << warm << " of 7, mean fine cycles " << cycles / 7.0 << ", force vs converged: median "
+                      << worst_median << ", max " << worst_max << "; first solve cycles " << first.fine_cycles);
+  std::printf("warm start: %d of 7 solves warm, mean fine cycles %.2f (cold first solve %d); force vs converged median %.2e max %.2e\n",
+              warm, cycles / 7.0, first.fine_cycles, worst_median, worst_max);
+  // The first solve's lattice has no slack on its tightest axis, so the second regrids (with
+  // regrid/4 to spare); the contraction then keeps it (measured: 6 of 7 warm).
+  CHECK(warm >= 6);
+  CHECK(cycles <= 7 * 3);
+  // Measured: median 6.1e-6, max 2.6e-5 (the cold first solve, coarse_tolerance 1e-2) -- bounds 3x
+  // over, and 1000x below this random sphere's own error against direct summation (median 6e-2).
+  CHECK(worst_median < 2e-5);
+  CHECK(worst_max < 1e-4);
+  // Solved again at the same positions, the warm start is the converged answer: one cycle.
+  SolveStats a1, a2;
+  run(g, p, &a1);
+  run(g, p, &a2);
+  CHECK(a2.warm);
+  CHECK(a2.fine_cycles == 1);
 }
 
 TEST_CASE("grid sizing alternatives and settings validation", "[gravity][settings]") {

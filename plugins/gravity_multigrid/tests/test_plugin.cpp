@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "active_selection.hpp"
 #include "multigrid_plugin.hpp"
@@ -22,6 +23,22 @@ namespace {
 // Resolve parameters as the core does for a YAML section: defaults filled in, given values marked given.
 Params resolve(std::initializer_list<std::pair<std::string, ParamValue>> given = {}) {
   return cloudfall::testing::resolve_params(MultigridGravityModule::describe(), given);
+}
+
+// A State holding a bcc sphere of n particles (G = M = R = 1), h = 0.1, a = 0.
+void bcc_state(State& s, std::size_t n) {
+  const mgtest::Particles src = mgtest::bcc_sphere(n, 1.0, 1.0);
+  Particles& p = s.particles;
+  p.resize(src.size());
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    p.id[i] = static_cast<std::int64_t>(i);
+    p.x[i] = src.x[i];
+    p.y[i] = src.y[i];
+    p.z[i] = src.z[i];
+    p.m[i] = src.m[i];
+    p.h[i] = 0.1;
+    p.ax[i] = p.ay[i] = p.az[i] = 0.0;
+  }
 }
 
 }  // namespace
@@ -40,6 +57,10 @@ TEST_CASE("multigrid parameter spec is complete and its defaults are the paper's
   CHECK(g.settings().levels == 4);
   CHECK(g.settings().min_vertices == 17);
   CHECK(g.settings().tolerance == 1e-5);
+  CHECK(g.settings().coarse_tolerance == 1e-2);
+  CHECK(g.settings().last_sweep_change);
+  CHECK_FALSE(g.settings().warm_start);  // it coarsens the grid by up to regrid (README "Warm start")
+  CHECK(g.settings().regrid == 0.1);
   // The solve writes g into the plugin's own arrays, which it adds to a and keeps for the time step.
   CHECK_FALSE(g.settings().accumulate);
 }
@@ -52,20 +73,10 @@ TEST_CASE("multigrid rejects inconsistent parameters", "[plugin]") {
 }
 
 TEST_CASE("multigrid accelerations add to a, write phi and report metrics", "[plugin]") {
-  const mgtest::Particles src = mgtest::bcc_sphere(4000, 1.0, 1.0);
   State s;
+  bcc_state(s, 4000);
   Particles& p = s.particles;
-  p.resize(src.size());
-  for (std::size_t i = 0; i < src.size(); ++i) {
-    p.id[i] = static_cast<std::int64_t>(i);
-    p.x[i] = src.x[i];
-    p.y[i] = src.y[i];
-    p.z[i] = src.z[i];
-    p.m[i] = src.m[i];
-    p.h[i] = 0.1;
-    p.ax[i] = 1.0;  // something already there (hydro): gravity must add to it
-    p.ay[i] = p.az[i] = 0.0;
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) p.ax[i] = 1.0;  // something already there (hydro): gravity must add to it
   MultigridGravityModule g(resolve(), RunContext{});
   g.setup(s);
   g.accelerations(s);
@@ -99,7 +110,52 @@ TEST_CASE("multigrid accelerations add to a, write phi and report metrics", "[pl
 // the grid and its own position only) are the full evaluation's; the others' are untouched.
 TEST_CASE("multigrid: individual time steps: active particles get the full evaluation's a and phi, bit for bit",
           "[plugin]") {
-  MultigridGravityModule g(resolve({{"cells", 20000LL}}), RunContext{});
+  // Without the warm start: the check evaluates twice on one module, and a warm second solve starts
+  // from the first's detail, so it differs from it in the iteration error (tested in test_gravity).
+  MultigridGravityModule g(resolve({{"cells", 20000LL}, {"warm_start", false}}), RunContext{});
   CHECK(g.supports_individual_steps());
   CHECK(cloudfall::testing::check_active_gravity(g, 3000, 29).problems() == "");
+}
+
+// warm_start: the kept lattice and the detail are the module's state; a module restored from a
+// saved record continues exactly as the one that saved it (the resume contract).
+TEST_CASE("multigrid warm start: save_state and restore_state continue bit for bit", "[plugin]") {
+  State s;
+  bcc_state(s, 4000);
+  Particles& p = s.particles;
+  auto contract = [&] {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] *= 0.995;
+      p.y[i] *= 0.995;
+      p.z[i] *= 0.996;
+    }
+  };
+  auto solve = [&](MultigridGravityModule& g) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.ax[i] = p.ay[i] = p.az[i] = 0.0;
+    g.accelerations(s);
+    return std::vector<double>(p.ax.begin(), p.ax.end());
+  };
+  MultigridGravityModule a(resolve({{"warm_start", true}}), RunContext{});
+  a.setup(s);
+  for (int n = 0; n < 3; ++n) {
+    solve(a);
+    contract();
+  }
+  CHECK(a.last_stats().warm);
+  ModuleState saved;
+  a.save_state(saved);
+  CHECK(saved.reals("warm.detail").size() == static_cast<std::size_t>(a.last_stats().nx) * a.last_stats().ny * a.last_stats().nz);
+  MultigridGravityModule b(resolve({{"warm_start", true}}), RunContext{});
+  b.setup(s);
+  b.restore_state(saved);
+  const std::vector<double> ga = solve(a), gb = solve(b);
+  CHECK(a.last_stats().warm);
+  CHECK(b.last_stats().warm);
+  CHECK(ga == gb);
+  // Without the record's detail the solve starts cold and differs in its iteration error only.
+  MultigridGravityModule c(resolve({{"warm_start", true}}), RunContext{});
+  c.setup(s);
+  const std::vector<double> gc = solve(c);
+  CHECK_FALSE(c.last_stats().warm);
+  CHECK(gc != ga);
 }
