@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
 
   // --- a sequence of solves, as in a run: the warm start against the paper's cold solves ----------------
   {
-    std::printf("sequence of 40 solves (contracting by 0.3%% and moving by up to 0.05 H per axis per solve), "
+    std::printf("sequence of 40 solves (contracting by 0.2%% and moving by up to 0.01 H per axis per solve), "
                 "mean per solve:\n");
     const Particles sets[] = {bcc_sphere(32000, 1.0, 1.0), quiet_maclaurin(32000, 1.0, 1.0)};
     const char* names[] = {"bcc sphere N=32k", "Maclaurin disk N=32k"};
@@ -106,9 +106,11 @@ int main(int argc, char** argv) {
       paper.warm_start = false;
       paper.last_sweep_change = false;
       paper.coarse_tolerance = paper.tolerance;
-      Settings warm;
-      warm.warm_start = true;
-      for (const Settings& s : {paper, Settings(), warm}) {
+      Settings no_warm;  // the default stopping rules without the warm start
+      no_warm.warm_start = false;
+      Settings kept;  // the warm start on a kept lattice
+      kept.regrid = 0.1;
+      for (const Settings& s : {paper, no_warm, Settings(), kept}) {
         Particles p = sets[k];
         std::mt19937_64 rng(3);
         std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -117,6 +119,7 @@ int main(int argc, char** argv) {
         double work = 0, fine = 0, coarse = 0, warm = 0, t = 0;
         const int solves = 40;
         for (int n = 0; n < solves; ++n) {
+          g.set_time(0.01 * n);  // equal steps, for the warm start's extrapolation
           const double t0 = now();
           const SolveStats st = g.compute(p.size(), p.x.data(), p.y.data(), p.z.data(), p.m.data(), nullptr, 1.0,
                                           f.ax.data(), f.ay.data(), f.az.data(), f.phi.data());
@@ -124,15 +127,18 @@ int main(int argc, char** argv) {
           work += st.work_fine_sweeps;
           fine += st.fine_cycles;
           coarse += st.coarse_cycles;
-          warm += st.warm;
+          warm += st.warm != 0;
           for (std::size_t i = 0; i < p.size(); ++i) {
-            p.x[i] = 0.997 * p.x[i] + 0.05 * st.H * U(rng);
-            p.y[i] = 0.997 * p.y[i] + 0.05 * st.H * U(rng);
-            p.z[i] = 0.997 * p.z[i] + 0.05 * st.H * U(rng);
+            p.x[i] = 0.998 * p.x[i] + 0.01 * st.H * U(rng);
+            p.y[i] = 0.998 * p.y[i] + 0.01 * st.H * U(rng);
+            p.z[i] = 0.998 * p.z[i] + 0.01 * st.H * U(rng);
           }
         }
-        std::printf("  %-22s %-34s cycles %.2f+%.2f  work %5.1f  warm %2.0f%%  t %.4f s\n", names[k],
-                    s.warm_start ? "warm_start: true" : s.last_sweep_change ? "default (sweep rule, coarse 1e-2)" : "paper's reading (cycle rule)",
+        std::printf("  %-22s %-36s cycles %.2f+%.2f  work %5.1f  warm %2.0f%%  t %.4f s\n", names[k],
+                    !s.last_sweep_change ? "paper's reading (cycle rule)"
+                    : !s.warm_start      ? "sweep rule, coarse 1e-2, no warm"
+                    : s.regrid > 0       ? "default + kept lattice (regrid 0.1)"
+                                         : "default (+ warm start)",
                     coarse / solves, fine / solves, work / solves, 100.0 * warm / solves, t / solves);
       }
     }

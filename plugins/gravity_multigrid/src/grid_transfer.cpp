@@ -1,5 +1,7 @@
 #include "grid_transfer.hpp"
 
+#include <cmath>
+
 #include <array>
 #include <stdexcept>
 #include <vector>
@@ -111,11 +113,11 @@ Stencil1D cubic_stencil(int n_fine, int offset, int n_coarse) {
 
 }  // namespace
 
-void interpolate_cubic(const Grid3D& coarse, int ox, int oy, int oz, Grid3D& fine, bool interior_only, Grid3D& t1,
-                       Grid3D& t2) {
-  const Stencil1D sx = cubic_stencil(fine.nx, ox, coarse.nx);
-  const Stencil1D sy = cubic_stencil(fine.ny, oy, coarse.ny);
-  const Stencil1D sz = cubic_stencil(fine.nz, oz, coarse.nz);
+namespace {
+
+// The three separable passes: dst = (sz ∘ sy ∘ sx)(src); t1, t2 scratch.
+void apply_stencils(const Grid3D& coarse, const Stencil1D& sx, const Stencil1D& sy, const Stencil1D& sz, Grid3D& fine,
+                    bool interior_only, Grid3D& t1, Grid3D& t2) {
   const int fnx = fine.nx, fny = fine.ny, fnz = fine.nz, cny = coarse.ny, cnz = coarse.nz;
   // pass 1: along x, t1(i, J, K)
   t1.resize(fnx, cny, cnz);
@@ -164,6 +166,47 @@ void interpolate_cubic(const Grid3D& coarse, int ox, int oy, int oz, Grid3D& fin
       }
     }
   }
+}
+
+}  // namespace
+
+void interpolate_cubic(const Grid3D& coarse, int ox, int oy, int oz, Grid3D& fine, bool interior_only, Grid3D& t1,
+                       Grid3D& t2) {
+  apply_stencils(coarse, cubic_stencil(fine.nx, ox, coarse.nx), cubic_stencil(fine.ny, oy, coarse.ny),
+                 cubic_stencil(fine.nz, oz, coarse.nz), fine, interior_only, t1, t2);
+}
+
+namespace {
+
+// Four-point Lagrange weights at the positions x0 + i H of n_dst vertices on a lattice with
+// vertices at s0 + I Hs (I = 0 … n_src − 1); nodes outside it are left out (the field is 0 there).
+Stencil1D lagrange_stencil(int n_dst, double x0, double H, int n_src, double s0, double Hs) {
+  Stencil1D s;
+  s.first.assign(n_dst, 0);
+  s.w.assign(n_dst, {0.0, 0.0, 0.0, 0.0});
+  s.count.assign(n_dst, 0);
+  for (int i = 0; i < n_dst; ++i) {
+    const double u = (x0 + i * H - s0) / Hs;
+    const double I = std::floor(u), t = u - I;
+    const double w[4] = {-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2, -(t + 1) * t * (t - 2) / 2,
+                         (t + 1) * t * (t - 1) / 6};
+    if (!(std::abs(I) < 1e9)) continue;
+    const int lo = static_cast<int>(I) - 1;
+    const int first = std::max(lo, 0), last = std::min(lo + 3, n_src - 1);
+    if (last < first) continue;
+    s.first[i] = first;
+    s.count[i] = last - first + 1;
+    for (int q = first; q <= last; ++q) s.w[i][q - first] = w[q - lo];
+  }
+  return s;
+}
+
+}  // namespace
+
+void interpolate_cubic_onto(const Grid3D& src, Grid3D& dst, Grid3D& t1, Grid3D& t2) {
+  apply_stencils(src, lagrange_stencil(dst.nx, dst.x0, dst.H, src.nx, src.x0, src.H),
+                 lagrange_stencil(dst.ny, dst.y0, dst.H, src.ny, src.y0, src.H),
+                 lagrange_stencil(dst.nz, dst.z0, dst.H, src.nz, src.z0, src.H), dst, false, t1, t2);
 }
 
 }  // namespace cloudfall::mg

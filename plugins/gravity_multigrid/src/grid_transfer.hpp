@@ -31,4 +31,8 @@ void inject_boundary(const Grid3D& fine, Grid3D& coarse);
 void interpolate_cubic(const Grid3D& coarse, int ox, int oy, int oz, Grid3D& fine, bool interior_only, Grid3D& tmp1,
                        Grid3D& tmp2);
 
+// Tricubic (four-point Lagrange) interpolation of src onto every vertex of dst, two axis-aligned
+// lattices of any origins and cell widths; src is taken as 0 outside its vertices. tmp1, tmp2 scratch.
+void interpolate_cubic_onto(const Grid3D& src, Grid3D& dst, Grid3D& tmp1, Grid3D& tmp2);
+
 }  // namespace cloudfall::mg

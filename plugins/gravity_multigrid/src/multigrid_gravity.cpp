@@ -152,25 +152,31 @@ void MultigridGravity::direct_outliers(std::size_t n, const double* x, const dou
   }
 }
 
-void MultigridGravity::add_shifted_detail(const int shift[3]) {
-  // New vertex (i, j, k) sits where the old lattice's (i + sx, j + sy, k + sz) did; only interior
-  // vertices of both carry detail (on the faces both solutions are the coarse values).
-  const Grid3D& d = detail_;
-  const int nx = phi_f_.nx, ny = phi_f_.ny, nz = phi_f_.nz;
-#pragma omp parallel for schedule(static) if (phi_f_.size() >= kOmpMinPoints)
-  for (int k = 1; k < nz - 1; ++k) {
-    const int ko = k + shift[2];
-    if (ko < 1 || ko >= d.nz - 1) continue;
-    for (int j = 1; j < ny - 1; ++j) {
-      const int jo = j + shift[1];
-      if (jo < 1 || jo >= d.ny - 1) continue;
-      for (int i = 1; i < nx - 1; ++i) {
-        const int io = i + shift[0];
-        if (io < 1 || io >= d.nx - 1) continue;
-        phi_f_(i, j, k) += d(io, jo, ko);
-      }
-    }
+int MultigridGravity::add_extrapolated(Grid3D& dst, const Grid3D& last, const Grid3D& before) {
+  const double H = dst.H;
+  auto usable = [&](const Grid3D& d) { return !d.v.empty() && d.H < 2 * H && d.H > 0.5 * H; };
+  if (!usable(last)) return 0;
+  // The field at the last solve's time, and its rate of change from the one before: extrapolated
+  // linearly to this solve's time (r at most 2; not with unknown or repeated times).
+  const WarmState& w = warm_;
+  double r = 0;
+  if (usable(before) && w.time > w.previous_time && time_ >= w.time)
+    r = std::min(2.0, (time_ - w.time) / (w.time - w.previous_time));
+  tmp3_.like(dst);
+  interpolate_cubic_onto(last, tmp3_, tmp1_, tmp2_);  // 0 outside the old box
+  if (r > 0) {
+    tmp4_.like(dst);
+    interpolate_cubic_onto(before, tmp4_, tmp1_, tmp2_);
   }
+  const int nx = dst.nx, ny = dst.ny, nz = dst.nz;
+#pragma omp parallel for schedule(static) if (dst.size() >= kOmpMinPoints)
+  for (int k = 1; k < nz - 1; ++k)
+    for (int j = 1; j < ny - 1; ++j)
+      for (int i = 1; i < nx - 1; ++i) {
+        const double d = tmp3_(i, j, k);
+        dst(i, j, k) += r > 0 ? d + r * (d - tmp4_(i, j, k)) : d;
+      }
+  return r > 0 ? 2 : 1;
 }
 
 SolveStats MultigridGravity::compute(std::size_t n, const double* x, const double* y, const double* z, const double* m,
@@ -303,16 +309,17 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   if (!(H > 0) || !std::isfinite(H)) throw std::invalid_argument("multigrid: cell width is not positive (check h)");
   long long C[3];
   double fo[3];
-  // Warm start: the previous lattice is kept while its cell width lies within [H, (1 + regrid) H] of
+  // Warm start with regrid > 0: the previous lattice is kept while its cell width lies within [H, (1 + regrid) H] of
   // this fresh sizing (so the budget still holds) and the matter, with its margins, fits the box
   // moved by whole cells to be centred on it. A new lattice is sized (1 + regrid/4) H, so that it
   // can follow the matter both ways before it must be replaced.
   int shift[3] = {0, 0, 0};
   bool warm = false;
-  if (s_.warm_start && !detail_.v.empty() && detail_.H >= H * (1 - 1e-12) && detail_.H <= H * (1 + s_.regrid)) {
-    const double Hp = detail_.H;
+  if (s_.warm_start && s_.regrid > 0 && !warm_.detail.v.empty() && warm_.detail.H >= H * (1 - 1e-12) &&
+      warm_.detail.H <= H * (1 + s_.regrid)) {
+    const double Hp = warm_.detail.H;
     cells_at(Hp, C);
-    const double po[3] = {detail_.x0, detail_.y0, detail_.z0};
+    const double po[3] = {warm_.detail.x0, warm_.detail.y0, warm_.detail.z0};
     warm = true;
     for (int a = 0; a < 3; ++a) {
       const double ideal = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(C[a]) * Hp;
@@ -323,7 +330,8 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
     }
     if (warm) H = Hp;
   }
-  if (!warm && s_.warm_start && !detail_.v.empty() && s_.sizing != Settings::Sizing::cell_width) H *= 1 + 0.25 * s_.regrid;
+  if (!warm && s_.warm_start && !warm_.detail.v.empty() && s_.sizing != Settings::Sizing::cell_width)
+    H *= 1 + 0.25 * s_.regrid;
   const long long total = cells_at(H, C);
   if (total > s_.max_cells)
     throw std::runtime_error("multigrid: the fine grid would need " + std::to_string(total) + " cells (max_cells " +
@@ -406,7 +414,10 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
             phi_c_(i, j, k) = -G * multipole_.potential_over_minus_G(co[0] + i * Hc, co[1] + j * Hc, co[2] + k * Hc);
   }
   const double tol_c = s_.coarse_tolerance * four_pi_G * std::max(rho_c_max, 1e-300) * Hc * Hc;
-  const MultigridStats sc = coarse_solver_.solve_fmg(phi_c_, rhs_c_, tol_c, mp);
+  // Warm start: the coarse cube from its last solutions (extrapolated in time), else full multigrid.
+  const bool coarse_warm = s_.warm_start && add_extrapolated(phi_c_, warm_.coarse, warm_.coarse_previous) != 0;
+  const MultigridStats sc = coarse_warm ? coarse_solver_.solve(phi_c_, rhs_c_, tol_c, mp)
+                                        : coarse_solver_.solve_fmg(phi_c_, rhs_c_, tol_c, mp);
   st.coarse_cycles = sc.cycles;
   st.coarse_work = sc.work;
   st.coarse_change = sc.last_change / tol_c;
@@ -428,15 +439,22 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   if (s_.warm_start) {
     guess_.like(phi_f_);
     guess_.v = phi_f_.v;
-    if (warm) add_shifted_detail(shift);
+    st.warm = add_extrapolated(phi_f_, warm_.detail, warm_.previous);
   }
-  st.warm = warm;
   const double tol_f = s_.tolerance * four_pi_G * std::max(rho_f_max, 1e-300) * H * H;
   const MultigridStats sf = fine_solver_.solve(phi_f_, rhs_f_, tol_f, mp);
   if (s_.warm_start) {
-    detail_.like(phi_f_);
+    // Two solves at one time (a resume's first, or an evaluation repeated) keep the older detail.
+    if (!(time_ == warm_.time)) {
+      std::swap(warm_.previous, warm_.detail);
+      std::swap(warm_.coarse_previous, warm_.coarse);
+      warm_.previous_time = warm_.time;
+    }
+    warm_.detail.like(phi_f_);
     const std::size_t nv = phi_f_.v.size();
-    for (std::size_t i = 0; i < nv; ++i) detail_.v[i] = phi_f_.v[i] - guess_.v[i];
+    for (std::size_t i = 0; i < nv; ++i) warm_.detail.v[i] = phi_f_.v[i] - guess_.v[i];
+    warm_.coarse = phi_c_;
+    warm_.time = time_;
   }
   st.fine_cycles = sf.cycles;
   st.fine_work = sf.work;

@@ -26,6 +26,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,11 +54,12 @@ struct Settings {
   double tolerance = 1e-5;         // stopping rule: max|Δφ| < tolerance × 4πGρ_max H²
   double coarse_tolerance = 1e-2;  // the coarse cube's: max|Δφ| < coarse_tolerance × 4πGρ_max (2H)²
   bool last_sweep_change = true;   // the stopping rule measures the change of the last sweep (else of the whole cycle)
-  // Warm start: keep the fine lattice (cell width and vertex positions) from one solve to the next
-  // while the matter fits it, moving the box in whole cells, and start the fine solve from the coarse
-  // solution plus the previous solve's fine detail (its solution less its coarse first guess).
-  bool warm_start = false;
-  double regrid = 0.1;             // keep the lattice while its H is within [H, (1 + regrid) H] of a fresh sizing
+  // Warm start: start the fine solve from the coarse solution plus the previous solve's fine detail
+  // (its solution less its coarse first guess), interpolated onto the new lattice. With regrid > 0
+  // the fine lattice is also kept from one solve to the next while its H is within [H, (1 + regrid) H]
+  // of a fresh sizing and the matter fits it, the box moving in whole cells (the detail shifted).
+  bool warm_start = true;
+  double regrid = 0.0;
   int max_cycles = 40;
   int pre_sweeps = 2, post_sweeps = 1;
   int gamma = 1;                   // 1 V-cycle, 2 W-cycle
@@ -83,7 +85,7 @@ struct SolveStats {
   double cx0 = 0.0, cy0 = 0.0, cz0 = 0.0;     // coarse cube origin
   long long fine_cells = 0, coarse_cells = 0;
   std::size_t outliers = 0;
-  bool warm = false;                          // the fine solve started from the previous detail
+  int warm = 0;  // the fine solve's start: 0 cold, 1 the last detail, 2 extrapolated from the last two
   double t_setup = 0, t_coarse = 0, t_fine = 0, t_forces = 0, t_direct = 0, t_total = 0;  // seconds
 };
 
@@ -104,11 +106,19 @@ class MultigridGravity {
   const Grid3D& fine_potential() const { return phi_f_; }
   const Grid3D& coarse_potential() const { return phi_c_; }
 
-  // The warm start's memory (Settings::warm_start): the last fine solution less its coarse first
-  // guess, on the last fine lattice (empty before the first solve). A checkpoint saves it and a
-  // resume gives it back, so that the continued run is the same bit for bit.
-  const Grid3D& detail() const { return detail_; }
-  void set_detail(const Grid3D& d) { detail_ = d; }
+  // The warm start's memory (Settings::warm_start): the last two fine solutions less their coarse
+  // first guesses (the details) and the last two coarse solutions, on their lattices, and the times
+  // they were solved at (empty before the first solve). A checkpoint saves it and a resume gives it back, so that the continued run is the
+  // same bit for bit.
+  struct WarmState {
+    Grid3D detail, previous, coarse, coarse_previous;
+    double time = std::numeric_limits<double>::quiet_NaN(), previous_time = std::numeric_limits<double>::quiet_NaN();
+  };
+  const WarmState& warm_state() const { return warm_; }
+  void set_warm_state(const WarmState& w) { warm_ = w; }
+  // The time of the next solve (code units), for the warm start's extrapolation; unknown (NaN) by
+  // default, which starts from the last detail alone.
+  void set_time(double t) { time_ = t; }
 
  private:
   Settings s_;
@@ -116,12 +126,16 @@ class MultigridGravity {
   MultigridSolver coarse_solver_, fine_solver_;
   Multipole multipole_;
   Grid3D rho_c_, rhs_c_, phi_c_, rho_f_, rhs_f_, phi_f_, phis_, tmp1_, tmp2_;
-  Grid3D detail_, guess_;
+  Grid3D guess_, tmp3_, tmp4_;
+  WarmState warm_;
+  double time_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> field4_;
   std::vector<std::uint32_t> inner_, outer_;
   std::vector<double> scratch_;
 
-  void add_shifted_detail(const int shift[3]);
+  // dst's interior += last, extrapolated in time with before (both interpolated onto dst); returns
+  // 0 (nothing usable), 1 (last alone) or 2 (extrapolated): SolveStats::warm.
+  int add_extrapolated(Grid3D& dst, const Grid3D& last, const Grid3D& before);
   void select_outliers(std::size_t n, const double* x, const double* y, const double* z);
   void direct_outliers(std::size_t n, const double* x, const double* y, const double* z, const double* m,
                        const double* h, double G, double* ax, double* ay, double* az, double* phi,

@@ -81,11 +81,12 @@ ParamSpec MultigridGravityModule::describe() {
   s.choice("change", d.last_sweep_change ? Change::Sweep : Change::Cycle, {{"cycle", Change::Cycle}, {"sweep", Change::Sweep}},
            "what the stopping rule measures: the change of phi over a whole cycle, or over the cycle's last sweep");
   s.optional<bool>("warm_start", d.warm_start,
-                   "keep the fine lattice between solves (the box moves in whole cells) and start from the previous "
-                   "solve's fine detail");
+                   "start the coarse cube from its last two solutions and the fine box from the coarse solution plus "
+                   "its last two details (fine solution less coarse guess), extrapolated in time; false: ML91's start");
   s.optional<double>("regrid", d.regrid,
-                     "with warm_start: keep the lattice while its cell width is within (1 + regrid) of a fresh sizing's")
-      .min_exclusive(0.0)
+                     "with warm_start, > 0: keep the fine lattice while its cell width is within (1 + regrid) of a fresh "
+                     "sizing's, moving the box in whole cells (coarsens the grid by up to regrid); 0: the paper's sizing")
+      .min(0.0)
       .max(1.0);
   s.optional<long long>("max_cycles", d.max_cycles, "most multigrid cycles per grid and solve").range(1, 1000);
   s.choice("cycle", Cycle::V, {{"V", Cycle::V}, {"W", Cycle::W}}, "multigrid cycle: V or W");
@@ -174,8 +175,8 @@ void MultigridGravityModule::setup(State& s) {
   metrics_.converged =
       s.declare_metric("gravity.converged", "1 if both grids met the stopping rule in the last solve, else 0");
   metrics_.warm = s.declare_metric("gravity.warm",
-                                   "1 if the last fine solve started from the previous solve's detail on a kept lattice "
-                                   "(warm_start), else 0");
+                                   "how the last fine solve started: 0 from the coarse solution alone, 1 plus the last "
+                                   "detail, 2 plus the last two extrapolated in time (warm_start)");
   metrics_.seconds = s.declare_metric("gravity.seconds", "wall time of the last multigrid gravity evaluation [s]");
   metrics_.dt = s.declare_metric(gravity_dt_metric, gravity_dt_metric_doc);
   // The geometry of both boxes (share/scripts/cf_multigrid_boxes.py draws them over the particles).
@@ -191,6 +192,7 @@ void MultigridGravityModule::setup(State& s) {
 
 void MultigridGravityModule::accelerations(State& s) {
   Particles& p = s.particles;
+  gravity_.set_time(s.time());  // the warm start extrapolates its first guess in time
   massive_.gather(p);  // every massive particle of every type (gas only: the gas arrays themselves)
   const std::size_t n = massive_.n;
   if (n == 0) return;
@@ -375,7 +377,7 @@ void MultigridGravityModule::report(State& s) {
   s.set_metric(metrics_.coarse_vertices, last_.coarse_n);
   s.set_metric(metrics_.outliers, static_cast<double>(last_.outliers));
   s.set_metric(metrics_.converged, last_.converged ? 1.0 : 0.0);
-  s.set_metric(metrics_.warm, last_.warm ? 1.0 : 0.0);
+  s.set_metric(metrics_.warm, static_cast<double>(last_.warm));
   s.set_metric(metrics_.seconds, last_.t_total);
   const double fine_origin[3] = {last_.x0, last_.y0, last_.z0};
   const double fine_n[3] = {static_cast<double>(last_.nx), static_cast<double>(last_.ny), static_cast<double>(last_.nz)};
@@ -469,13 +471,21 @@ void MultigridGravityModule::save_state(ModuleState& record) const {
   for (const auto& [key, v] : solve_reals(last_)) record.put(key, *v);
   record.put("last.converged", last_.converged);
   record.put("last.outliers", static_cast<long long>(last_.outliers));
-  record.put("last.warm", last_.warm);
-  // warm_start: the next solve starts from this lattice and detail, so they are part of the state.
-  const mg::Grid3D& d = gravity_.detail();
-  record.put("warm.H", d.H);
-  record.put("warm.origin", std::vector<double>{d.x0, d.y0, d.z0});
-  record.put("warm.vertices", std::vector<long long>{d.nx, d.ny, d.nz});
-  record.put("warm.detail", d.v);
+  record.put("last.warm", last_.warm);  // int
+  // warm_start: the next solve starts from these details, so they are part of the state.
+  const mg::MultigridGravity::WarmState& w = gravity_.warm_state();
+  for (const auto& [name, d] : {std::pair<const char*, const mg::Grid3D*>{"warm.detail", &w.detail},
+                                 {"warm.previous", &w.previous},
+                                 {"warm.coarse", &w.coarse},
+                                 {"warm.coarse_previous", &w.coarse_previous}}) {
+    const std::string k = name;
+    record.put(k + ".H", d->H);
+    record.put(k + ".origin", std::vector<double>{d->x0, d->y0, d->z0});
+    record.put(k + ".vertices", std::vector<long long>{d->nx, d->ny, d->nz});
+    record.put(k, d->v);
+  }
+  record.put("warm.time", w.time);
+  record.put("warm.previous_time", w.previous_time);
   steps_.save(record);
 }
 
@@ -491,23 +501,31 @@ void MultigridGravityModule::restore_state(const ModuleState& record) {
   for (const auto& [key, v] : solve_reals(last_)) *v = record.real(key);
   last_.converged = record.flag("last.converged");
   last_.outliers = static_cast<std::size_t>(record.integer("last.outliers"));
-  last_.warm = record.has("last.warm") && record.flag("last.warm");
-  mg::Grid3D d;
+  last_.warm = record.has("last.warm") ? static_cast<int>(record.integer("last.warm")) : 0;
+  mg::MultigridGravity::WarmState w;
   if (record.has("warm.detail")) {  // checkpoints before the warm start have none: the next solve starts cold
-    const auto& o = record.reals("warm.origin");
-    const auto& n = record.integers("warm.vertices");
-    if (o.size() != 3 || n.size() != 3) throw Error("multigrid: checkpoint record warm.origin/warm.vertices malformed");
-    d.H = record.real("warm.H");
-    d.x0 = o[0];
-    d.y0 = o[1];
-    d.z0 = o[2];
-    d.nx = static_cast<int>(n[0]);
-    d.ny = static_cast<int>(n[1]);
-    d.nz = static_cast<int>(n[2]);
-    d.v = record.reals("warm.detail");
-    if (d.v.size() != d.size()) throw Error("multigrid: checkpoint record warm.detail has the wrong size");
+    for (const auto& [name, d] : {std::pair<const char*, mg::Grid3D*>{"warm.detail", &w.detail},
+                                 {"warm.previous", &w.previous},
+                                 {"warm.coarse", &w.coarse},
+                                 {"warm.coarse_previous", &w.coarse_previous}}) {
+      const std::string k = name;
+      const auto& o = record.reals(k + ".origin");
+      const auto& n = record.integers(k + ".vertices");
+      if (o.size() != 3 || n.size() != 3) throw Error("multigrid: checkpoint record " + k + " malformed");
+      d->H = record.real(k + ".H");
+      d->x0 = o[0];
+      d->y0 = o[1];
+      d->z0 = o[2];
+      d->nx = static_cast<int>(n[0]);
+      d->ny = static_cast<int>(n[1]);
+      d->nz = static_cast<int>(n[2]);
+      d->v = record.reals(k);
+      if (d->v.size() != d->size()) throw Error("multigrid: checkpoint record " + k + " has the wrong size");
+    }
+    w.time = record.real("warm.time");
+    w.previous_time = record.real("warm.previous_time");
   }
-  gravity_.set_detail(d);
+  gravity_.set_warm_state(w);
   steps_.restore(record);
 }
 

@@ -42,6 +42,7 @@ class Multipole {
   double cx_ = 0, cy_ = 0, cz_ = 0;
   std::vector<std::complex<double>> moments_;  // (l, m), m ≤ l, packed l(l+1)/2 + m
   std::vector<double> ratio_;                  // 2 (l−m)!/(l+m)! (1 for m = 0)
+  std::vector<double> ca_, cb_;                // the recursion's (2l−1)/(l−m) and (l+m−1)/(l−m), packed
 };
 
 }  // namespace cloudfall::mg

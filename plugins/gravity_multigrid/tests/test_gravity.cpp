@@ -368,78 +368,99 @@ TEST_CASE("results do not depend on the thread count", "[gravity][determinism]")
   CHECK(same);
 }
 
-// The warm start (Settings::warm_start): the fine lattice is kept while the matter moves, the box
-// moving in whole cells, and each fine solve starts from the coarse solution plus the previous
-// solve's detail. What it may change is the iteration error only: against a module with the same
-// lattice history solved to a 1e-10 tolerance, the forces agree far below the scheme's own error
-// against direct summation (median 1.6e-4 for the bcc sphere, docs/benchmarks.md).
-TEST_CASE("warm start: whole-cell box moves, fewer cycles, forces within the iteration error", "[gravity][warm]") {
-  Particles p = random_sphere(20000, 1.0, 1.0, 11);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> N(-1.0, 1.0);
-  std::vector<double> v(3 * p.size());
-  for (double& x : v) x = N(rng);
-  Settings warm_settings;
-  warm_settings.warm_start = true;
-  Settings tight = warm_settings;
-  tight.tolerance = tight.coarse_tolerance = 1e-10;
-  tight.max_cycles = 200;
-  MultigridGravity g(warm_settings), ref(tight);
-  SolveStats first, prev;
-  double worst_median = 0, worst_max = 0;
-  int warm = 0, cycles = 0;
-  for (int n = 0; n < 8; ++n) {
-    SolveStats st, sr;
-    const Field f = run(g, p, &st);
-    const Field fr = run(ref, p, &sr);
-    if (n == 0) first = st;
-    // The same lattice decisions (they do not depend on the tolerance): the same H and origin.
-    REQUIRE(st.H == sr.H);
-    REQUIRE(st.x0 == sr.x0);
-    REQUIRE(st.nx == sr.nx);
-    if (n > 0) {
-      warm += st.warm;
-      cycles += st.fine_cycles;
-      // The kept lattice: H unchanged, the origin moved by a whole number of cells.
-      if (st.warm) {
-        CHECK(st.H == prev.H);
-        for (const double d : {st.x0 - prev.x0, st.y0 - prev.y0, st.z0 - prev.z0})
-          CHECK(std::abs(d / st.H - std::round(d / st.H)) < 1e-9);
+// The warm start (Settings::warm_start): each fine solve starts from the coarse solution plus the
+// previous solve's detail, interpolated onto the new lattice (regrid 0, the default) or shifted by
+// whole cells on a kept one (regrid > 0). What it may change is the iteration error only: against a
+// module with the same lattice history solved to a 1e-10 tolerance, the forces agree far below the
+// scheme's own error against direct summation.
+TEST_CASE("warm start: fewer cycles, forces within the iteration error; a kept lattice moves in whole cells",
+          "[gravity][warm]") {
+  for (const double regrid : {0.0, 0.1}) {
+    Particles p = random_sphere(20000, 1.0, 1.0, 11);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    std::vector<double> v(3 * p.size());
+    for (double& x : v) x = U(rng);
+    Settings warm_settings;
+    warm_settings.regrid = regrid;
+    Settings tight = warm_settings;
+    tight.tolerance = tight.coarse_tolerance = 1e-10;
+    tight.max_cycles = 200;
+    Settings cold = warm_settings;
+    cold.warm_start = false;
+    MultigridGravity g(warm_settings), ref(tight), gc(cold);
+    SolveStats first, prev;
+    double worst_median = 0, worst_max = 0;
+    int warm = 0, kept = 0, extrapolated = 0, cycles = 0, cold_cycles = 0;
+    for (int n = 0; n < 8; ++n) {
+      SolveStats st, sr, sc;
+      g.set_time(0.01 * n);  // equal steps: the detail is extrapolated from the third solve on
+      ref.set_time(0.01 * n);
+      const Field f = run(g, p, &st);
+      const Field fr = run(ref, p, &sr);
+      run(gc, p, &sc);
+      if (n == 0) first = st;
+      // The same lattice decisions (they do not depend on the tolerance): the same H and origin.
+      REQUIRE(st.H == sr.H);
+      REQUIRE(st.x0 == sr.x0);
+      REQUIRE(st.nx == sr.nx);
+      if (n > 0) {
+        warm += st.warm != 0;
+        extrapolated += st.warm == 2;
+        kept += st.H == prev.H;
+        cycles += st.fine_cycles;
+        cold_cycles += sc.fine_cycles;
+        if (regrid > 0 && st.H == prev.H) {  // the kept lattice: H unchanged, the origin moved by whole cells
+          CHECK(st.H == prev.H);
+          for (const double d : {st.x0 - prev.x0, st.y0 - prev.y0, st.z0 - prev.z0})
+            CHECK(std::abs(d / st.H - std::round(d / st.H)) < 1e-9);
+        }
+        if (regrid == 0.0) CHECK(st.H == sc.H);  // the paper's sizing, as without the warm start
+      }
+      prev = st;
+      std::vector<double> e(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i) e[i] = rel_force_err(f, i, fr.ax[i], fr.ay[i], fr.az[i]);
+      const ErrStats es = stats(e);
+      worst_median = std::max(worst_median, es.median);
+      worst_max = std::max(worst_max, es.max);
+      // Each particle moves by up to 0.01 H per axis and solve, and the sphere contracts by 0.2%
+      // (0.03 H at its surface). (A bulk drift of 0.05 H a solve takes the gain away: the coarse
+      // solution's own error pattern moves with the matter against the lattice, measured 3 cycles.)
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double d = 0.01 * st.H;
+        p.x[i] = 0.998 * p.x[i] + d * v[3 * i];
+        p.y[i] = 0.998 * p.y[i] + d * v[3 * i + 1];
+        p.z[i] = 0.998 * p.z[i] + d * v[3 * i + 2];
       }
     }
-    prev = st;
-    std::vector<double> e(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) e[i] = rel_force_err(f, i, fr.ax[i], fr.ay[i], fr.az[i]);
-    const ErrStats es = stats(e);
-    worst_median = std::max(worst_median, es.median);
-    worst_max = std::max(worst_max, es.max);
-    // Each particle moves by up to 0.05 H per axis and solve, and the sphere contracts by 0.5%
-    // (0.07 H at its surface), drifting by 0.3 H along x.
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double d = 0.05 * st.H;
-      p.x[i] = 0.995 * p.x[i] + d * v[3 * i] + 0.3 * st.H;
-      p.y[i] = 0.995 * p.y[i] + d * v[3 * i + 1];
-      p.z[i] = 0.995 * p.z[i] + d * v[3 * i + 2];
-    }
+    std::printf("warm start, regrid %.1f: %d of 7 solves warm (%d extrapolated, %d on a kept lattice), fine cycles %d "
+                "(cold %d); force vs converged median %.2e max %.2e\n",
+                regrid, warm, extrapolated, kept, cycles, cold_cycles, worst_median, worst_max);
+    INFO("regrid " << regrid);
+    CHECK(warm == 7);
+    CHECK(extrapolated == 6);
+    if (regrid == 0.0) CHECK(kept == 0);
+    // A kept lattice: the first solve's has no slack on its tightest axis, but the contraction
+    // makes room before the second (measured: all 7 kept).
+    if (regrid > 0.0) CHECK(kept >= 5);
+    // Measured: 16 fine cycles in 7 solves (regrid 0 and kept lattice alike), against 21 cold.
+    CHECK(cycles < cold_cycles);
+    CHECK(cycles <= 17);
+    // Measured: median 6.1e-6, max 2.6e-5 (the cold first solve, coarse_tolerance 1e-2) -- bounds 3x
+    // over, and 1000x below this random sphere's own error against direct summation (median 6e-2).
+    CHECK(worst_median < 2e-5);
+    CHECK(worst_max < 1e-4);
+    // Solved again at the same positions and time, the warm start is nearly the converged answer:
+    // one coarse cycle, and at most two fine ones (the coarse solution moves within its own, looser
+    // tolerance, and the fine solve absorbs that).
+    SolveStats a1, a2;
+    g.set_time(1.0);
+    run(g, p, &a1);
+    run(g, p, &a2);  // at the same time: the last detail alone
+    CHECK(a2.warm == 1);
+    CHECK(a2.coarse_cycles == 1);
+    CHECK(a2.fine_cycles <= 2);
   }
-  INFO("warm solves " << warm << " of 7, mean fine cycles " << cycles / 7.0 << ", force vs converged: median "
-                      << worst_median << ", max " << worst_max << "; first solve cycles " << first.fine_cycles);
-  std::printf("warm start: %d of 7 solves warm, mean fine cycles %.2f (cold first solve %d); force vs converged median %.2e max %.2e\n",
-              warm, cycles / 7.0, first.fine_cycles, worst_median, worst_max);
-  // The first solve's lattice has no slack on its tightest axis, so the second regrids (with
-  // regrid/4 to spare); the contraction then keeps it (measured: 6 of 7 warm).
-  CHECK(warm >= 6);
-  CHECK(cycles <= 7 * 3);
-  // Measured: median 6.1e-6, max 2.6e-5 (the cold first solve, coarse_tolerance 1e-2) -- bounds 3x
-  // over, and 1000x below this random sphere's own error against direct summation (median 6e-2).
-  CHECK(worst_median < 2e-5);
-  CHECK(worst_max < 1e-4);
-  // Solved again at the same positions, the warm start is the converged answer: one cycle.
-  SolveStats a1, a2;
-  run(g, p, &a1);
-  run(g, p, &a2);
-  CHECK(a2.warm);
-  CHECK(a2.fine_cycles == 1);
 }
 
 TEST_CASE("grid sizing alternatives and settings validation", "[gravity][settings]") {

@@ -59,8 +59,8 @@ TEST_CASE("multigrid parameter spec is complete and its defaults are the paper's
   CHECK(g.settings().tolerance == 1e-5);
   CHECK(g.settings().coarse_tolerance == 1e-2);
   CHECK(g.settings().last_sweep_change);
-  CHECK_FALSE(g.settings().warm_start);  // it coarsens the grid by up to regrid (README "Warm start")
-  CHECK(g.settings().regrid == 0.1);
+  CHECK(g.settings().warm_start);
+  CHECK(g.settings().regrid == 0.0);  // the paper's sizing every solve; the detail interpolated onto it
   // The solve writes g into the plugin's own arrays, which it adds to a and keeps for the time step.
   CHECK_FALSE(g.settings().accumulate);
 }
