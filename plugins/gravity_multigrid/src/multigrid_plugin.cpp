@@ -71,7 +71,8 @@ ParamSpec MultigridGravityModule::describe() {
   s.optional<bool>("cubic_fine_box", d.cubic_fine_box,
                    "make the fine box a cube as well (the pre-1991 scheme, for comparison); false: snug rectangular box");
   s.optional<double>("tolerance", d.tolerance,
-                     "stop when the largest change of phi in a cycle is below tolerance x 4 pi G rho_max H^2 (ML91: 1e-5)")
+                     "stop the fine grid when the largest change of phi (see change) is below tolerance x 4 pi G rho_max H^2 "
+                     "(ML91: 1e-5)")
       .min_exclusive(0.0)
       .max(1.0);
   s.optional<double>("coarse_tolerance", d.coarse_tolerance,
