@@ -313,7 +313,6 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
   // this fresh sizing (so the budget still holds) and the matter, with its margins, fits the box
   // moved by whole cells to be centred on it. A new lattice is sized (1 + regrid/4) H, so that it
   // can follow the matter both ways before it must be replaced.
-  int shift[3] = {0, 0, 0};
   bool warm = false;
   if (s_.warm_start && s_.regrid > 0 && !warm_.detail.v.empty() && warm_.detail.H >= H * (1 - 1e-12) &&
       warm_.detail.H <= H * (1 + s_.regrid)) {
@@ -323,8 +322,7 @@ SolveStats MultigridGravity::compute(std::size_t n, const double* x, const doubl
     warm = true;
     for (int a = 0; a < 3; ++a) {
       const double ideal = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(C[a]) * Hp;
-      shift[a] = static_cast<int>(std::llround((ideal - po[a]) / Hp));
-      fo[a] = po[a] + shift[a] * Hp;
+      fo[a] = po[a] + static_cast<double>(std::llround((ideal - po[a]) / Hp)) * Hp;  // whole cells
       const double need = s_.margin_cells * Hp * (1 - 1e-9);
       if (lo[a] - fo[a] < need || fo[a] + static_cast<double>(C[a]) * Hp - hi[a] < need) warm = false;
     }

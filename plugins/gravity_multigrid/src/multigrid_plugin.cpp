@@ -430,6 +430,14 @@ auto solve_ints(Stats& st) {
                                                                    {"last.nz", &st.nz},
                                                                    {"last.coarse_n", &st.coarse_n}}};
 }
+// The warm start's grids, by name (Warm: MultigridGravity::WarmState, const or not).
+template <class Warm>
+auto warm_grids(Warm& w) {
+  return std::array<std::pair<const char*, decltype(&w.detail)>, 4>{{{"warm.detail", &w.detail},
+                                                                     {"warm.previous", &w.previous},
+                                                                     {"warm.coarse", &w.coarse},
+                                                                     {"warm.coarse_previous", &w.coarse_previous}}};
+}
 template <class Stats>
 auto solve_reals(Stats& st) {
   return std::array<std::pair<const char*, decltype(&st.H)>, 18>{{{"last.coarse_work", &st.coarse_work},
@@ -454,8 +462,8 @@ auto solve_reals(Stats& st) {
 
 }  // namespace
 
-// Checkpoints: the warm start's lattice and detail (the next solve starts from them, README "Warm
-// start"), the run's solve counters and sums (finish's summary, the cap on convergence warnings),
+// Checkpoints: the warm start's last two details and coarse solutions with their lattices and
+// times (the next solve starts from them, README "Warm start"), the run's solve counters and sums (finish's summary, the cap on convergence warnings),
 // the last solve's statistics with both boxes' geometry (last_stats()) and its time-step limit
 // (read by dt_limit at the start of the next step); timings are named wall_clock.*
 // (docs/design.md). The accelerations kept beside the limit are scratch. Individual time steps:
@@ -475,10 +483,7 @@ void MultigridGravityModule::save_state(ModuleState& record) const {
   record.put("last.warm", last_.warm);  // int
   // warm_start: the next solve starts from these details, so they are part of the state.
   const mg::MultigridGravity::WarmState& w = gravity_.warm_state();
-  for (const auto& [name, d] : {std::pair<const char*, const mg::Grid3D*>{"warm.detail", &w.detail},
-                                 {"warm.previous", &w.previous},
-                                 {"warm.coarse", &w.coarse},
-                                 {"warm.coarse_previous", &w.coarse_previous}}) {
+  for (const auto& [name, d] : warm_grids(w)) {
     const std::string k = name;
     record.put(k + ".H", d->H);
     record.put(k + ".origin", std::vector<double>{d->x0, d->y0, d->z0});
@@ -505,10 +510,7 @@ void MultigridGravityModule::restore_state(const ModuleState& record) {
   last_.warm = record.has("last.warm") ? static_cast<int>(record.integer("last.warm")) : 0;
   mg::MultigridGravity::WarmState w;
   if (record.has("warm.detail")) {  // checkpoints before the warm start have none: the next solve starts cold
-    for (const auto& [name, d] : {std::pair<const char*, mg::Grid3D*>{"warm.detail", &w.detail},
-                                 {"warm.previous", &w.previous},
-                                 {"warm.coarse", &w.coarse},
-                                 {"warm.coarse_previous", &w.coarse_previous}}) {
+    for (const auto& [name, d] : warm_grids(w)) {
       const std::string k = name;
       const auto& o = record.reals(k + ".origin");
       const auto& n = record.integers(k + ".vertices");

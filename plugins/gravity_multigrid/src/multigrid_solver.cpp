@@ -80,17 +80,18 @@ double MultigridSolver::run_cycles(double tol_change, const MultigridParams& p, 
   Grid3D& u = lv_[top_].u;
   double change = 0.0;
   for (int c = 0; c < p.max_cycles; ++c) {
-    prev_.v = u.v;
+    // The change of the cycle's last sweep, or of the whole cycle (which needs the grid before it).
+    const bool whole_cycle = !p.last_sweep_change || p.post_sweeps == 0;
+    if (whole_cycle) prev_.v = u.v;
     cycle(top_, p);
-    change = 0.0;
-    if (p.last_sweep_change && p.post_sweeps > 0) {
-      change = last_sweep_;
-    } else {
-    const std::size_t n = u.v.size();
-    const double* a = u.v.data();
-    const double* b = prev_.v.data();
+    change = last_sweep_;
+    if (whole_cycle) {
+      change = 0.0;
+      const std::size_t n = u.v.size();
+      const double* a = u.v.data();
+      const double* b = prev_.v.data();
 #pragma omp parallel for schedule(static) reduction(max : change) if (n >= kOmpMinPoints)
-    for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(a[i] - b[i]));
+      for (std::size_t i = 0; i < n; ++i) change = std::max(change, std::abs(a[i] - b[i]));
     }
     ++st.cycles;
     st.last_change = change;
